@@ -1,0 +1,102 @@
+cmake_minimum_required(VERSION 3.25)
+
+project(URAFT
+  VERSION 0.1.0
+  DESCRIPTION "Unsupervised RAFT deformable registration and respiratory motion compensation for 2D ultrasound"
+  LANGUAGES C CXX)  # C is required by ITK's HDF5 probe
+
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)
+set(CMAKE_LIBRARY_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/lib)
+set(CMAKE_ARCHIVE_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/lib)
+
+include(GNUInstallDirs)
+include(CTest)
+
+# Shared data (real recordings) used by tests labelled SharedData; those tests skip when it is absent.
+set(URAFT_SHARED_DATA_DIR "${PROJECT_SOURCE_DIR}/../shared/data" CACHE PATH "Folder holding the PLUS sample recordings")
+
+# ---- Dependencies (Debian 12 packages; see Resources/Scripts/install-dependencies.sh)
+find_package(ITK 5.2 REQUIRED COMPONENTS
+  ITKCommon ITKIOImageBase ITKIOMeta ITKIONRRD ITKIONIFTI ITKIOPNG ITKIOJPEG ITKIOGDCM ITKIOTransformBase
+  ITKIOTransformHDF5 ITKIOTransformInsightLegacy ITKImageGrid ITKImageFunction ITKImageIntensity ITKImageFilterBase
+  ITKDisplacementField ITKPDEDeformableRegistration ITKImageCompare ITKSmoothing ITKTransform ITKStatistics
+  ITKThresholding ITKImageFeature ITKIOImageBase ITKTestKernel)
+include(${ITK_USE_FILE})
+find_package(VTK 9.1 REQUIRED COMPONENTS
+  CommonCore CommonDataModel CommonExecutionModel CommonMath CommonTransforms FiltersGeneral ImagingCore IOImage)
+find_package(Torch REQUIRED)
+find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc video videoio)
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(pugixml REQUIRED)
+find_package(Threads REQUIRED)
+if(BUILD_TESTING)
+  find_package(GTest REQUIRED)
+  include(GoogleTest)
+endif()
+find_package(benchmark QUIET)
+
+# ---- Project-wide helpers
+option(URAFT_WARNINGS_AS_ERRORS "Treat compiler warnings as errors" OFF)
+
+# Warnings for the project's own targets (dependencies' headers are included as system headers).
+function(uraft_target_warnings target)
+  target_compile_options(${target} PRIVATE -Wall -Wextra -Wpedantic -Wno-unused-parameter)
+  if(URAFT_WARNINGS_AS_ERRORS)
+    target_compile_options(${target} PRIVATE -Werror)
+  endif()
+endfunction()
+
+# Embeds a module's XML description as a C++ string constant <name>XML in <name>XMLDescription.h, and copies
+# the XML next to the executable, where Slicer-like hosts look for it.
+function(uraft_add_cli_module name)
+  cmake_parse_arguments(ARG "" "" "SOURCES;LIBRARIES" ${ARGN})
+  set(xml "${CMAKE_CURRENT_SOURCE_DIR}/${name}.xml")
+  set(header "${CMAKE_CURRENT_BINARY_DIR}/${name}XMLDescription.h")
+  add_custom_command(OUTPUT "${header}"
+    COMMAND ${CMAKE_COMMAND} -DXML=${xml} -DHEADER=${header} -DNAME=${name}
+            -P "${PROJECT_SOURCE_DIR}/Libs/CommandLine/EmbedModuleDescription.cmake"
+    DEPENDS "${xml}" "${PROJECT_SOURCE_DIR}/Libs/CommandLine/EmbedModuleDescription.cmake"
+    COMMENT "Embedding ${name}.xml")
+  add_executable(${name} ${name}.cxx ${ARG_SOURCES} "${header}")
+  target_include_directories(${name} PRIVATE "${CMAKE_CURRENT_BINARY_DIR}")
+  target_link_libraries(${name} PRIVATE URAFTCommandLine ${ARG_LIBRARIES})
+  uraft_target_warnings(${name})
+  add_custom_command(TARGET ${name} POST_BUILD
+    COMMAND ${CMAKE_COMMAND} -E copy_if_different "${xml}" "$<TARGET_FILE_DIR:${name}>/${name}.xml")
+  install(TARGETS ${name} RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+  install(FILES "${xml}" DESTINATION ${CMAKE_INSTALL_BINDIR})
+endfunction()
+
+# A GoogleTest executable whose tests are registered one by one with CTest.
+function(uraft_add_gtest name)
+  cmake_parse_arguments(ARG "" "" "SOURCES;LIBRARIES;LABELS" ${ARGN})
+  add_executable(${name} ${ARG_SOURCES})
+  target_link_libraries(${name} PRIVATE ${ARG_LIBRARIES} GTest::gtest GTest::gtest_main)
+  target_compile_definitions(${name} PRIVATE
+    URAFT_BINARY_DIR="${PROJECT_BINARY_DIR}" URAFT_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+    URAFT_SHARED_DATA_DIR="${URAFT_SHARED_DATA_DIR}")
+  uraft_target_warnings(${name})
+  set(labels ${ARG_LABELS})
+  if(NOT labels)
+    set(labels unit)
+  endif()
+  gtest_discover_tests(${name}
+    WORKING_DIRECTORY "${CMAKE_CURRENT_BINARY_DIR}"
+    DISCOVERY_MODE PRE_TEST
+    PROPERTIES LABELS "${labels}" SKIP_REGULAR_EXPRESSION "\\[  SKIPPED \\]")
+endfunction()
+
+add_subdirectory(Libs)
+add_subdirectory(Modules)
+if(BUILD_TESTING)
+  add_subdirectory(Testing)
+endif()
+add_subdirectory(Resources)

@@ -1,0 +1,6 @@
+add_subdirectory(CommandLine)
+add_subdirectory(Common)
+add_subdirectory(Metrics)
+add_subdirectory(Simulation)
+add_subdirectory(Registration)
+add_subdirectory(Network)

@@ -1,0 +1,2 @@
+add_subdirectory(SimulateRespiratoryUltrasound)
+add_subdirectory(URAFTRegistration)

@@ -1,0 +1,9 @@
+# The main job: simulate a breathing lung sequence and register its frames to frame 0.
+set(main_dir "${PROJECT_BINARY_DIR}/MainJob")
+add_custom_target(RunMainJob
+  COMMAND ${CMAKE_COMMAND} -E make_directory "${main_dir}"
+  COMMAND "${CMAKE_COMMAND}" -DBIN=$<TARGET_FILE_DIR:SimulateRespiratoryUltrasound> -DOUT=${main_dir}
+          -P "${CMAKE_CURRENT_SOURCE_DIR}/Scripts/RunMainJob.cmake"
+  USES_TERMINAL
+  COMMENT "Running the main job into ${main_dir}")
+add_dependencies(RunMainJob SimulateRespiratoryUltrasound URAFTRegistration)
