@@ -1,5 +1,8 @@
 # The main job: simulate a breathing lung sequence and register its frames to frame 0.
 set(main_dir "${PROJECT_BINARY_DIR}/MainJob")
+if(NOT TARGET SimulateRespiratoryUltrasound OR NOT TARGET URAFTRegistration)
+  return()
+endif()
 add_custom_target(RunMainJob
   COMMAND ${CMAKE_COMMAND} -E make_directory "${main_dir}"
   COMMAND "${CMAKE_COMMAND}" -DBIN=$<TARGET_FILE_DIR:SimulateRespiratoryUltrasound> -DOUT=${main_dir}
