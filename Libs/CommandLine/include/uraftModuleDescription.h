@@ -36,7 +36,7 @@ struct ParameterDescription
   bool IsReturnParameter() const;
   /** A file-like parameter (image, transform, file, table, directory) on the output channel. */
   bool IsOutputPath() const;
-  bool IsVector() const; ///< *-vector and point
+  bool IsVector() const; ///< *-vector, point and region (comma-separated values)
 };
 
 struct ParameterGroup

@@ -39,12 +39,18 @@ public:
   void Finish(const std::string & status = {});
 
 private:
+  std::string Line(long long done, const std::string & status, bool finished) const;
+  void Draw(const std::string & line, bool finished);
+
   std::string m_Label;
   long long m_Total;
   std::ostream & m_Stream;
   std::chrono::steady_clock::time_point m_Start;
   std::chrono::steady_clock::time_point m_LastDraw;
   long long m_StartDone = -1;
+  long long m_Done = 0;     ///< last count given to Update, shown by Finish
+  std::string m_Status;     ///< last status given to Update
+  bool m_Finished = false;
 };
 
 } // namespace uraft::cli
