@@ -1,0 +1,612 @@
+#include "uraftSequenceIO.h"
+
+#include "uraftAtomicOutput.h"
+
+#include "itkImageFileReader.h"
+#include "itkImageFileWriter.h"
+#include "itkImageIOFactory.h"
+#include "itkMetaDataObject.h"
+#include "itkVectorImage.h"
+
+#include <opencv2/core.hpp>
+#include <opencv2/imgproc.hpp>
+#include <opencv2/videoio.hpp>
+
+#include <algorithm>
+#include <cctype>
+#include <charconv>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <stdexcept>
+#include <string>
+
+namespace uraft
+{
+namespace
+{
+
+using UInt8SequenceImageType = itk::Image<unsigned char, 3>;
+
+std::string
+LowerCaseName(const std::filesystem::path & path)
+{
+  std::string name = path.filename().string();
+  std::transform(name.begin(), name.end(), name.begin(), [](unsigned char c) { return std::tolower(c); });
+  return name;
+}
+
+bool
+EndsWith(const std::string & text, const std::string & suffix)
+{
+  return text.size() >= suffix.size() && text.compare(text.size() - suffix.size(), suffix.size(), suffix) == 0;
+}
+
+bool
+IsVideo(const std::filesystem::path & path)
+{
+  const std::string name = LowerCaseName(path);
+  for (const char * extension : { ".mp4", ".avi", ".mov", ".m4v", ".mkv" })
+  {
+    if (EndsWith(name, extension))
+    {
+      return true;
+    }
+  }
+  return false;
+}
+
+bool
+IsMetaOrNrrd(const std::filesystem::path & path)
+{
+  const std::string name = LowerCaseName(path);
+  return EndsWith(name, ".mha") || EndsWith(name, ".mhd") || EndsWith(name, ".nrrd") || EndsWith(name, ".nhdr");
+}
+
+/** PLUS names frames with at least four digits. */
+std::string
+TimestampKey(std::size_t frame)
+{
+  char key[64];
+  std::snprintf(key, sizeof(key), "Seq_Frame%04zu_Timestamp", frame);
+  return key;
+}
+
+/** Shortest text that reads back as the same double. */
+std::string
+ExactText(double value)
+{
+  char buffer[64];
+  const auto result = std::to_chars(buffer, buffer + sizeof(buffer), value);
+  return std::string(buffer, result.ptr);
+}
+
+/** Time stamps of `frames` frames from PLUS header lines; empty unless every frame has a valid one. */
+std::vector<double>
+TimestampsFromDictionary(const itk::MetaDataDictionary & dictionary, std::size_t frames)
+{
+  std::vector<double> timestamps;
+  timestamps.reserve(frames);
+  for (std::size_t i = 0; i < frames; ++i)
+  {
+    std::string text;
+    if (!itk::ExposeMetaData<std::string>(dictionary, TimestampKey(i), text))
+    {
+      return {};
+    }
+    char * end = nullptr;
+    const double value = std::strtod(text.c_str(), &end);
+    if (end == text.c_str() || !std::isfinite(value))
+    {
+      return {};
+    }
+    timestamps.push_back(value);
+  }
+  return timestamps;
+}
+
+void
+AddTimestamps(itk::MetaDataDictionary & dictionary, const std::vector<double> & timestamps)
+{
+  for (std::size_t i = 0; i < timestamps.size(); ++i)
+  {
+    itk::EncapsulateMetaData<std::string>(dictionary, TimestampKey(i), ExactText(timestamps[i]));
+  }
+}
+
+double
+MeanInterval(const std::vector<double> & timestamps)
+{
+  if (timestamps.size() < 2)
+  {
+    return 1.0;
+  }
+  const double interval = (timestamps.back() - timestamps.front()) / static_cast<double>(timestamps.size() - 1);
+  return interval > 0.0 && std::isfinite(interval) ? interval : 1.0;
+}
+
+void
+CheckReadable(const std::filesystem::path & path)
+{
+  std::error_code error;
+  if (!std::filesystem::is_regular_file(path, error))
+  {
+    throw std::runtime_error("cannot read " + path.string() + ": no such file");
+  }
+}
+
+/** Copies the in-plane geometry of a 2-D grid into the first two axes of a 3-D one; the third axis is time. */
+template <typename TImage3>
+void
+SetStackGeometry(TImage3 * image, const itk::ImageBase<2> * frame, std::size_t frames, double interval)
+{
+  typename TImage3::SizeType size;
+  size[0] = frame->GetLargestPossibleRegion().GetSize()[0];
+  size[1] = frame->GetLargestPossibleRegion().GetSize()[1];
+  size[2] = frames;
+  image->SetRegions(size);
+  typename TImage3::SpacingType spacing;
+  typename TImage3::PointType origin;
+  typename TImage3::DirectionType direction;
+  direction.SetIdentity();
+  for (unsigned a = 0; a < 2; ++a)
+  {
+    spacing[a] = frame->GetSpacing()[a];
+    origin[a] = frame->GetOrigin()[a];
+    for (unsigned b = 0; b < 2; ++b)
+    {
+      direction[a][b] = frame->GetDirection()[a][b];
+    }
+  }
+  spacing[2] = interval;
+  origin[2] = 0.0;
+  image->SetSpacing(spacing);
+  image->SetOrigin(origin);
+  image->SetDirection(direction);
+}
+
+/** The in-plane geometry (2x2 block) of a 3-D grid. */
+template <typename TImage2, typename TImage3>
+typename TImage2::Pointer
+MakeFrame(const TImage3 * image)
+{
+  auto frame = TImage2::New();
+  typename TImage2::SizeType size;
+  typename TImage2::SpacingType spacing;
+  typename TImage2::PointType origin;
+  typename TImage2::DirectionType direction;
+  for (unsigned a = 0; a < 2; ++a)
+  {
+    size[a] = image->GetLargestPossibleRegion().GetSize()[a];
+    spacing[a] = image->GetSpacing()[a];
+    origin[a] = image->GetOrigin()[a];
+    for (unsigned b = 0; b < 2; ++b)
+    {
+      direction[a][b] = image->GetDirection()[a][b];
+    }
+  }
+  frame->SetRegions(size);
+  frame->SetSpacing(spacing);
+  frame->SetOrigin(origin);
+  frame->SetDirection(direction);
+  frame->Allocate();
+  return frame;
+}
+
+template <typename TImage>
+void
+WriteAtomically(const TImage * image, const std::filesystem::path & path)
+{
+  AtomicOutput output(path);
+  auto writer = itk::ImageFileWriter<TImage>::New();
+  writer->SetInput(image);
+  writer->SetFileName(output.TemporaryPath().string());
+  writer->SetUseCompression(true);
+  try
+  {
+    writer->Update();
+  }
+  catch (const itk::ExceptionObject & error)
+  {
+    throw std::runtime_error("cannot write " + path.string() + ": " + error.GetDescription());
+  }
+  output.Commit();
+}
+
+/** PLUS `.igs.nrrd` files mark the frame axis as a `list` kind, which ITK reads as the pixel components of a 2-D
+ *  image; the components become the frames. */
+SequenceImageType::Pointer
+ReadListAxisSequence(const std::filesystem::path & path, itk::ImageIOBase * io)
+{
+  using ListImageType = itk::VectorImage<float, 2>;
+  auto reader = itk::ImageFileReader<ListImageType>::New();
+  reader->SetImageIO(io);
+  reader->SetFileName(path.string());
+  reader->Update();
+  ListImageType::Pointer list = reader->GetOutput();
+  const std::size_t frames = list->GetNumberOfComponentsPerPixel();
+  auto image = SequenceImageType::New();
+  SetStackGeometry(image.GetPointer(), list.GetPointer(), frames, 1.0);
+  image->Allocate();
+  const std::size_t pixels = list->GetLargestPossibleRegion().GetNumberOfPixels();
+  const float * in = list->GetBufferPointer();
+  float * out = image->GetBufferPointer();
+  for (std::size_t p = 0; p < pixels; ++p)
+  {
+    for (std::size_t k = 0; k < frames; ++k)
+    {
+      out[k * pixels + p] = in[p * frames + k];
+    }
+  }
+  return image;
+}
+
+ImageSequence
+ReadVideo(const std::filesystem::path & path)
+{
+  cv::VideoCapture capture(path.string());
+  if (!capture.isOpened())
+  {
+    throw std::runtime_error("cannot read " + path.string() + ": not a readable video");
+  }
+  double fps = capture.get(cv::CAP_PROP_FPS);
+  if (!(fps > 0.0) || !std::isfinite(fps))
+  {
+    fps = 1.0;
+  }
+  ImageSequence sequence;
+  cv::Mat frame;
+  cv::Mat gray;
+  while (capture.read(frame) && !frame.empty())
+  {
+    if (frame.channels() == 3)
+    {
+      cv::cvtColor(frame, gray, cv::COLOR_BGR2GRAY);
+    }
+    else if (frame.channels() == 4)
+    {
+      cv::cvtColor(frame, gray, cv::COLOR_BGRA2GRAY);
+    }
+    else
+    {
+      gray = frame;
+    }
+    cv::Mat values;
+    gray.convertTo(values, CV_32F);
+    if (!sequence.frames.empty())
+    {
+      const auto size = sequence.frames.front()->GetLargestPossibleRegion().GetSize();
+      if (size[0] != static_cast<itk::SizeValueType>(values.cols) ||
+          size[1] != static_cast<itk::SizeValueType>(values.rows))
+      {
+        throw std::runtime_error("cannot read " + path.string() + ": frames change size");
+      }
+    }
+    auto image = ImageType::New();
+    ImageType::SizeType size;
+    size[0] = static_cast<itk::SizeValueType>(values.cols);
+    size[1] = static_cast<itk::SizeValueType>(values.rows);
+    image->SetRegions(size);
+    image->Allocate();
+    float * buffer = image->GetBufferPointer();
+    for (int row = 0; row < values.rows; ++row)
+    {
+      std::memcpy(buffer + static_cast<std::size_t>(row) * size[0], values.ptr<float>(row), size[0] * sizeof(float));
+    }
+    sequence.timestamps.push_back(static_cast<double>(sequence.frames.size()) / fps);
+    sequence.frames.push_back(image);
+  }
+  return sequence;
+}
+
+void
+WriteVideo(const ImageSequence & sequence, const std::filesystem::path & path)
+{
+  const std::string name = LowerCaseName(path);
+  const int fourcc = EndsWith(name, ".avi") ? cv::VideoWriter::fourcc('M', 'J', 'P', 'G')
+                                            : cv::VideoWriter::fourcc('m', 'p', '4', 'v');
+  double fps = sequence.FrameRate();
+  if (!(fps > 0.0))
+  {
+    fps = 1.0;
+  }
+  const auto size = sequence.frames.front()->GetLargestPossibleRegion().GetSize();
+  AtomicOutput output(path);
+  {
+    cv::VideoWriter writer(output.TemporaryPath().string(), fourcc, fps,
+                           cv::Size(static_cast<int>(size[0]), static_cast<int>(size[1])), false);
+    if (!writer.isOpened())
+    {
+      throw std::runtime_error("cannot write " + path.string() + ": no video encoder for this format");
+    }
+    cv::Mat frame(static_cast<int>(size[1]), static_cast<int>(size[0]), CV_8UC1);
+    for (const auto & image : sequence.frames)
+    {
+      const float * buffer = image->GetBufferPointer();
+      for (int row = 0; row < frame.rows; ++row)
+      {
+        auto * out = frame.ptr<unsigned char>(row);
+        for (int column = 0; column < frame.cols; ++column)
+        {
+          const float value = buffer[static_cast<std::size_t>(row) * size[0] + static_cast<std::size_t>(column)];
+          out[column] = static_cast<unsigned char>(std::clamp(std::lround(value), 0L, 255L));
+        }
+      }
+      writer.write(frame);
+    }
+  }
+  output.Commit();
+}
+
+void
+CheckFramesAgree(const ImageSequence & sequence)
+{
+  if (sequence.frames.empty())
+  {
+    throw std::invalid_argument("empty image sequence");
+  }
+  if (!sequence.timestamps.empty() && sequence.timestamps.size() != sequence.frames.size())
+  {
+    throw std::invalid_argument("image sequence has " + std::to_string(sequence.frames.size()) + " frames but " +
+                                std::to_string(sequence.timestamps.size()) + " time stamps");
+  }
+  const auto size = sequence.frames.front()->GetLargestPossibleRegion().GetSize();
+  for (const auto & frame : sequence.frames)
+  {
+    if (!frame || frame->GetLargestPossibleRegion().GetSize() != size)
+    {
+      throw std::invalid_argument("image sequence frames differ in size");
+    }
+  }
+}
+
+} // namespace
+
+SequenceImageType::Pointer
+StackFrames(const ImageSequence & sequence)
+{
+  CheckFramesAgree(sequence);
+  const ImageType * first = sequence.frames.front();
+  auto image = SequenceImageType::New();
+  SetStackGeometry(image.GetPointer(), first, sequence.frames.size(), MeanInterval(sequence.timestamps));
+  image->Allocate();
+  const std::size_t pixels = first->GetLargestPossibleRegion().GetNumberOfPixels();
+  float * out = image->GetBufferPointer();
+  for (std::size_t k = 0; k < sequence.frames.size(); ++k)
+  {
+    std::memcpy(out + k * pixels, sequence.frames[k]->GetBufferPointer(), pixels * sizeof(float));
+  }
+  return image;
+}
+
+ImageSequence
+UnstackFrames(const SequenceImageType * image, const std::vector<double> & timestamps)
+{
+  if (!image)
+  {
+    throw std::invalid_argument("UnstackFrames: no image");
+  }
+  const auto size = image->GetBufferedRegion().GetSize();
+  const std::size_t frames = size[2];
+  if (!timestamps.empty() && timestamps.size() != frames)
+  {
+    throw std::invalid_argument("UnstackFrames: " + std::to_string(frames) + " frames but " +
+                                std::to_string(timestamps.size()) + " time stamps");
+  }
+  ImageSequence sequence;
+  const std::size_t pixels = size[0] * size[1];
+  for (std::size_t k = 0; k < frames; ++k)
+  {
+    auto frame = MakeFrame<ImageType>(image);
+    std::memcpy(frame->GetBufferPointer(), image->GetBufferPointer() + k * pixels, pixels * sizeof(float));
+    sequence.frames.push_back(frame);
+    sequence.timestamps.push_back(timestamps.empty() ? static_cast<double>(k) * image->GetSpacing()[2]
+                                                     : timestamps[k]);
+  }
+  return sequence;
+}
+
+ImageSequence
+ReadSequence(const std::filesystem::path & path, double frameRate, unsigned minimumFrames)
+{
+  CheckReadable(path);
+  ImageSequence sequence;
+  if (IsVideo(path))
+  {
+    sequence = ReadVideo(path);
+  }
+  else
+  {
+    auto io = itk::ImageIOFactory::CreateImageIO(path.string().c_str(), itk::IOFileModeEnum::ReadMode);
+    if (!io)
+    {
+      throw std::runtime_error("cannot read " + path.string() + ": unknown image format");
+    }
+    SequenceImageType::Pointer image;
+    try
+    {
+      io->SetFileName(path.string());
+      io->ReadImageInformation();
+      if (io->GetNumberOfDimensions() > 3)
+      {
+        throw std::runtime_error("cannot read " + path.string() + ": not a 2D+t sequence (" +
+                                 std::to_string(io->GetNumberOfDimensions()) + " dimensions)");
+      }
+      if (io->GetNumberOfDimensions() == 2 && io->GetNumberOfComponents() > 1 &&
+          io->GetPixelType() == itk::IOPixelEnum::VECTOR)
+      {
+        image = ReadListAxisSequence(path, io);
+      }
+      else
+      {
+        auto reader = itk::ImageFileReader<SequenceImageType>::New();
+        reader->SetImageIO(io);
+        reader->SetFileName(path.string());
+        reader->Update();
+        image = reader->GetOutput();
+      }
+    }
+    catch (const itk::ExceptionObject & error)
+    {
+      throw std::runtime_error("cannot read " + path.string() + ": " + error.GetDescription());
+    }
+    const std::size_t frames = image->GetLargestPossibleRegion().GetSize()[2];
+    sequence = UnstackFrames(image, TimestampsFromDictionary(io->GetMetaDataDictionary(), frames));
+  }
+  if (sequence.frames.size() < minimumFrames || sequence.frames.empty())
+  {
+    throw std::runtime_error("cannot read " + path.string() + ": " + std::to_string(sequence.frames.size()) +
+                             " frame(s), at least " + std::to_string(std::max(minimumFrames, 1u)) + " needed");
+  }
+  if (frameRate > 0.0)
+  {
+    const double start = sequence.timestamps.front();
+    for (std::size_t k = 0; k < sequence.timestamps.size(); ++k)
+    {
+      sequence.timestamps[k] = start + static_cast<double>(k) / frameRate;
+    }
+  }
+  return sequence;
+}
+
+void
+WriteSequence(const ImageSequence & sequence, const std::filesystem::path & path, bool asUInt8)
+{
+  CheckFramesAgree(sequence);
+  if (IsVideo(path))
+  {
+    WriteVideo(sequence, path);
+    return;
+  }
+  std::vector<double> timestamps = sequence.timestamps;
+  if (timestamps.empty())
+  {
+    for (std::size_t k = 0; k < sequence.frames.size(); ++k)
+    {
+      timestamps.push_back(static_cast<double>(k));
+    }
+  }
+  ImageSequence timed{ sequence.frames, timestamps };
+  SequenceImageType::Pointer stack = StackFrames(timed);
+
+  itk::MetaDataDictionary dictionary;
+  if (IsMetaOrNrrd(path))
+  {
+    AddTimestamps(dictionary, timestamps);
+    itk::EncapsulateMetaData<std::string>(dictionary, "UltrasoundImageOrientation", "MF");
+  }
+  if (asUInt8)
+  {
+    auto bytes = UInt8SequenceImageType::New();
+    bytes->CopyInformation(stack);
+    bytes->SetRegions(stack->GetLargestPossibleRegion());
+    bytes->Allocate();
+    const float * in = stack->GetBufferPointer();
+    unsigned char * out = bytes->GetBufferPointer();
+    const std::size_t count = stack->GetLargestPossibleRegion().GetNumberOfPixels();
+    for (std::size_t i = 0; i < count; ++i)
+    {
+      const float value = std::isfinite(in[i]) ? in[i] : 0.0f;
+      out[i] = static_cast<unsigned char>(std::clamp(std::lround(value), 0L, 255L));
+    }
+    bytes->SetMetaDataDictionary(dictionary);
+    WriteAtomically(bytes.GetPointer(), path);
+  }
+  else
+  {
+    stack->SetMetaDataDictionary(dictionary);
+    WriteAtomically(stack.GetPointer(), path);
+  }
+}
+
+void
+WriteDisplacementFieldSequence(const DisplacementFieldSequence & sequence, const std::filesystem::path & path)
+{
+  if (sequence.fields.empty())
+  {
+    throw std::invalid_argument("empty displacement field sequence");
+  }
+  if (!sequence.timestamps.empty() && sequence.timestamps.size() != sequence.fields.size())
+  {
+    throw std::invalid_argument("displacement field sequence has " + std::to_string(sequence.fields.size()) +
+                                " fields but " + std::to_string(sequence.timestamps.size()) + " time stamps");
+  }
+  const DisplacementFieldType * first = sequence.fields.front();
+  const auto size = first->GetLargestPossibleRegion().GetSize();
+  for (const auto & field : sequence.fields)
+  {
+    if (!field || field->GetLargestPossibleRegion().GetSize() != size)
+    {
+      throw std::invalid_argument("displacement field sequence fields differ in size");
+    }
+  }
+  std::vector<double> timestamps = sequence.timestamps;
+  if (timestamps.empty())
+  {
+    for (std::size_t k = 0; k < sequence.fields.size(); ++k)
+    {
+      timestamps.push_back(static_cast<double>(k));
+    }
+  }
+  auto stack = DisplacementFieldSequenceImageType::New();
+  SetStackGeometry(stack.GetPointer(), first, sequence.fields.size(), MeanInterval(timestamps));
+  stack->Allocate();
+  const std::size_t pixels = size[0] * size[1];
+  for (std::size_t k = 0; k < sequence.fields.size(); ++k)
+  {
+    std::copy_n(sequence.fields[k]->GetBufferPointer(), pixels, stack->GetBufferPointer() + k * pixels);
+  }
+  if (IsMetaOrNrrd(path))
+  {
+    itk::MetaDataDictionary dictionary;
+    AddTimestamps(dictionary, timestamps);
+    stack->SetMetaDataDictionary(dictionary);
+  }
+  WriteAtomically(stack.GetPointer(), path);
+}
+
+DisplacementFieldSequence
+ReadDisplacementFieldSequence(const std::filesystem::path & path)
+{
+  CheckReadable(path);
+  auto io = itk::ImageIOFactory::CreateImageIO(path.string().c_str(), itk::IOFileModeEnum::ReadMode);
+  if (!io)
+  {
+    throw std::runtime_error("cannot read " + path.string() + ": unknown image format");
+  }
+  auto reader = itk::ImageFileReader<DisplacementFieldSequenceImageType>::New();
+  reader->SetImageIO(io);
+  reader->SetFileName(path.string());
+  try
+  {
+    reader->UpdateOutputInformation();
+    if (io->GetNumberOfComponents() != 2)
+    {
+      throw std::runtime_error("cannot read " + path.string() + ": expected 2-component vectors, found " +
+                               std::to_string(io->GetNumberOfComponents()));
+    }
+    reader->Update();
+  }
+  catch (const itk::ExceptionObject & error)
+  {
+    throw std::runtime_error("cannot read " + path.string() + ": " + error.GetDescription());
+  }
+  DisplacementFieldSequenceImageType::Pointer stack = reader->GetOutput();
+  const auto size = stack->GetLargestPossibleRegion().GetSize();
+  const std::size_t frames = size[2];
+  std::vector<double> timestamps = TimestampsFromDictionary(io->GetMetaDataDictionary(), frames);
+  DisplacementFieldSequence sequence;
+  const std::size_t pixels = size[0] * size[1];
+  for (std::size_t k = 0; k < frames; ++k)
+  {
+    auto field = MakeFrame<DisplacementFieldType>(stack.GetPointer());
+    std::copy_n(stack->GetBufferPointer() + k * pixels, pixels, field->GetBufferPointer());
+    sequence.fields.push_back(field);
+    sequence.timestamps.push_back(timestamps.empty() ? static_cast<double>(k) * stack->GetSpacing()[2]
+                                                     : timestamps[k]);
+  }
+  return sequence;
+}
+
+} // namespace uraft
