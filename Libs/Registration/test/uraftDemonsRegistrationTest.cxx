@@ -9,11 +9,20 @@
 
 #include <iostream>
 
+namespace uraft
+{
+// Test names and messages show the variant's name.
+void PrintTo(DemonsVariant variant, std::ostream * os)
+{
+  *os << ToString(variant);
+}
+} // namespace uraft
+
 namespace
 {
 
 using namespace uraft;
-using uraft::testing::Grid;
+using uraft::synthetic::Grid;
 
 struct Case
 {
@@ -27,12 +36,12 @@ struct Case
 Case MakeCase(const Grid & grid, double amplitudeMm = 2.5, double sigmaMm = 7.0)
 {
   Case c;
-  c.moving = uraft::testing::MakeSpeckleImage(grid);
-  const auto centre = uraft::testing::Centre(c.moving);
+  c.moving = uraft::synthetic::MakeSpeckleImage(grid);
+  const auto centre = uraft::synthetic::Centre(c.moving);
   const double centreMm[2] = { centre[0] + 2.0 * grid.spacing[0], centre[1] - 3.0 * grid.spacing[1] };
   const double amplitude[2] = { 0.8 * amplitudeMm, -0.6 * amplitudeMm };
-  c.truth = uraft::testing::MakeBumpField(c.moving, centreMm, amplitude, sigmaMm);
-  c.fixed = uraft::testing::Warp(c.moving, c.truth);
+  c.truth = uraft::synthetic::MakeBumpField(c.moving, centreMm, amplitude, sigmaMm);
+  c.fixed = uraft::synthetic::Warp(c.moving, c.truth);
   return c;
 }
 
@@ -79,7 +88,7 @@ TEST_P(DemonsVariants, RecoverKnownDeformation)
 
   // The field aligns the images: the warped moving image correlates better with the fixed one.
   const double before = NormalizedCrossCorrelation(c.fixed, c.moving, Inner());
-  const double after = NormalizedCrossCorrelation(c.fixed, uraft::testing::Warp(c.moving, field), Inner());
+  const double after = NormalizedCrossCorrelation(c.fixed, uraft::synthetic::Warp(c.moving, field), Inner());
   EXPECT_GT(after, before + 0.5 * (1.0 - before));
 }
 
@@ -163,7 +172,7 @@ TEST(DemonsRegistration, MovingOnAnotherGrid)
   other.spacing[0] = 0.27;
   other.origin[0] = grid.origin[0] - 3.0;
   other.origin[1] = grid.origin[1] - 8.0;
-  auto movingElsewhere = uraft::testing::Allocate<ImageType>(other);
+  auto movingElsewhere = uraft::synthetic::Allocate<ImageType>(other);
   movingElsewhere = ResampleOntoGrid(c.moving, movingElsewhere);
   const auto field = RegisterWithDemons(c.fixed, movingElsewhere);
   ASSERT_TRUE(SameGrid(field, c.fixed));
@@ -199,7 +208,7 @@ TEST(DemonsRegistration, RejectsBadParameters)
 {
   Grid grid;
   grid.nx = grid.ny = 32;
-  const auto image = uraft::testing::MakeSpeckleImage(grid);
+  const auto image = uraft::synthetic::MakeSpeckleImage(grid);
   DemonsParameters p;
   p.iterations.clear();
   EXPECT_THROW(RegisterWithDemons(image, image, p), std::invalid_argument);

@@ -13,7 +13,7 @@
 #include <cmath>
 #include <random>
 
-namespace uraft::testing
+namespace uraft::synthetic
 {
 
 struct Grid
@@ -134,6 +134,6 @@ inline itk::Point<double, 2> Centre(const itk::ImageBase<2> * grid)
   return p;
 }
 
-} // namespace uraft::testing
+} // namespace uraft::synthetic
 
 #endif

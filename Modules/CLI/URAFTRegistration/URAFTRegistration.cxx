@@ -1,0 +1,99 @@
+// Deformable registration of two 2-D ultrasound frames: reads them, registers, writes the field and the
+// warped image, and reports the field's statistics as return parameters.
+
+#include "URAFTRegistrationXMLDescription.h"
+
+#include "uraftCommandLine.h"
+#include "uraftDemonsRegistration.h"
+#include "uraftImageIO.h"
+#include "uraftImageSimilarity.h"
+#include "uraftProgressReporter.h"
+#include "uraftRegistrationMetrics.h"
+
+#include "itkLinearInterpolateImageFunction.h"
+#include "itkMultiThreaderBase.h"
+#include "itkWarpImageFilter.h"
+
+#include <stdexcept>
+
+namespace
+{
+
+using namespace uraft;
+
+ImageType::Pointer Warp(const ImageType * moving, const DisplacementFieldType * field)
+{
+  auto warp = itk::WarpImageFilter<ImageType, ImageType, DisplacementFieldType>::New();
+  warp->SetInput(moving);
+  warp->SetDisplacementField(field);
+  warp->SetOutputParametersFromImage(field);
+  warp->SetInterpolator(itk::LinearInterpolateImageFunction<ImageType, double>::New());
+  warp->SetEdgePaddingValue(0.0f);
+  warp->Update();
+  return warp->GetOutput();
+}
+
+DisplacementFieldType::Pointer Register(const cli::Arguments & a, const ImageType * fixed, const ImageType * moving,
+                                        cli::ProgressReporter & progress)
+{
+  const std::string method = a.GetString("registrationMethod");
+  if (method == "uraft")
+  {
+    throw std::runtime_error("the uraft method is not available in this build");
+  }
+  DemonsParameters p;
+  p.variant = DemonsVariantFromString(method);
+  if (a.GetInt("iterations") > 0)
+  {
+    p.iterations.assign(p.iterations.size(), static_cast<unsigned int>(a.GetInt("iterations")));
+  }
+  p.fieldSmoothingSigma = a.GetDouble("fieldSmoothingSigma");
+  p.speckleSmoothingSigma = a.GetDouble("speckleSmoothingSigma");
+  auto command = itk::CStyleCommand::New();
+  command->SetClientData(&progress);
+  command->SetCallback([](itk::Object * caller, const itk::EventObject &, void * reporter) {
+    const double fraction = static_cast<itk::ProcessObject *>(caller)->GetProgress();
+    static_cast<cli::ProgressReporter *>(reporter)->StageProgress(fraction);
+    static_cast<cli::ProgressReporter *>(reporter)->Progress(0.05 + 0.85 * fraction);
+  });
+  return RegisterWithDemons(fixed, moving, p, command);
+}
+
+} // namespace
+
+int main(int argc, char * argv[])
+{
+  return cli::RunModule(URAFTRegistrationXML, argc, argv, [](cli::Arguments & a) {
+    if (!a.WasGiven("outputDisplacementFieldVolume") && !a.WasGiven("outputVolume"))
+    {
+      throw cli::UsageError("give --outputDisplacementFieldVolume, --outputVolume or both");
+    }
+    if (a.GetInt("threads") > 0)
+    {
+      itk::MultiThreaderBase::SetGlobalDefaultNumberOfThreads(a.GetInt("threads"));
+    }
+    cli::ProgressReporter progress("URAFTRegistration", "Deformable registration of two 2-D frames");
+    const ImageType::Pointer fixed = ReadImage(a.GetString("fixedVolume"));
+    const ImageType::Pointer moving = ReadImage(a.GetString("movingVolume"));
+    progress.Progress(0.05);
+
+    const DisplacementFieldType::Pointer field = Register(a, fixed, moving, progress);
+    const ImageType::Pointer warped = Warp(moving, field);
+    progress.Progress(0.9);
+
+    if (a.WasGiven("outputDisplacementFieldVolume"))
+    {
+      WriteDisplacementField(field, a.GetString("outputDisplacementFieldVolume"));
+    }
+    if (a.WasGiven("outputVolume"))
+    {
+      WriteImage(warped, a.GetString("outputVolume"));
+    }
+    a.SetReturnValue("meanDisplacement", MeanDisplacementMagnitude(field));
+    a.SetReturnValue("nccBefore", NormalizedCrossCorrelation(fixed, ResampleOntoGrid(moving, fixed)));
+    a.SetReturnValue("ncc", NormalizedCrossCorrelation(fixed, warped));
+    a.SetReturnValue("foldingPercentage", FoldingPercentage(field));
+    progress.Progress(1.0);
+    return 0;
+  });
+}

@@ -1,0 +1,144 @@
+<?xml version="1.0" encoding="utf-8"?>
+<executable>
+  <category>Registration.U-RAFT</category>
+  <title>U-RAFT Deformable Registration</title>
+  <description><![CDATA[Deformable registration of two 2-D ultrasound frames for respiratory motion compensation. Computes the displacement field u on the fixed image's grid, in mm, such that fixed(x) ~ moving(x + u(x)), with the U-RAFT network or with one of the classical demons baselines of ITK (Thirion, symmetric forces, diffeomorphic), and optionally the moving image warped onto the fixed one.]]></description>
+  <version>0.1.0</version>
+  <documentation-url>https://example.org/uraft/modules/URAFTRegistration</documentation-url>
+  <license>BSD-3-Clause</license>
+  <contributor>U-RAFT project</contributor>
+  <acknowledgements><![CDATA[Built on the Insight Toolkit (ITK) demons registration filters; the network follows RAFT (Teed and Deng, 2020).]]></acknowledgements>
+
+  <parameters>
+    <label>IO</label>
+    <description><![CDATA[Input frames, output field and warped image.]]></description>
+    <image type="scalar">
+      <name>fixedVolume</name>
+      <label>Fixed image</label>
+      <description><![CDATA[Reference frame (2-D, or 3-D with one slice). Its grid is the grid of the outputs.]]></description>
+      <channel>input</channel>
+      <longflag>fixedVolume</longflag>
+    </image>
+    <image type="scalar">
+      <name>movingVolume</name>
+      <label>Moving image</label>
+      <description><![CDATA[Frame to register to the fixed one; resampled onto the fixed grid first when it lies on another.]]></description>
+      <channel>input</channel>
+      <longflag>movingVolume</longflag>
+    </image>
+    <transform type="nonlinear" reference="fixedVolume">
+      <name>outputDisplacementFieldVolume</name>
+      <label>Output displacement field</label>
+      <description><![CDATA[Displacement field on the fixed grid in mm (ITK convention, fixed(x) ~ moving(x + u(x))): .h5 writes an ITK displacement-field transform, .mha/.nrrd/.nii.gz a 2-component vector image.]]></description>
+      <channel>output</channel>
+      <longflag>outputDisplacementFieldVolume</longflag>
+    </transform>
+    <image type="scalar">
+      <name>outputVolume</name>
+      <label>Output warped image</label>
+      <description><![CDATA[The moving image warped onto the fixed one with the field (linear interpolation, 0 outside). Optional.]]></description>
+      <channel>output</channel>
+      <longflag>outputVolume</longflag>
+    </image>
+    <double>
+      <name>meanDisplacement</name>
+      <label>Mean displacement (mm)</label>
+      <description><![CDATA[Mean magnitude of the computed displacement field.]]></description>
+      <channel>output</channel>
+    </double>
+    <double>
+      <name>nccBefore</name>
+      <label>NCC before registration</label>
+      <description><![CDATA[Normalized cross-correlation of the fixed image and the moving image resampled onto its grid.]]></description>
+      <channel>output</channel>
+    </double>
+    <double>
+      <name>ncc</name>
+      <label>NCC after registration</label>
+      <description><![CDATA[Normalized cross-correlation of the fixed image and the warped moving image.]]></description>
+      <channel>output</channel>
+    </double>
+    <double>
+      <name>foldingPercentage</name>
+      <label>Folding (%)</label>
+      <description><![CDATA[Percentage of pixels where the Jacobian determinant of the transform is not positive.]]></description>
+      <channel>output</channel>
+    </double>
+  </parameters>
+
+  <parameters>
+    <label>Method</label>
+    <description><![CDATA[Registration method and its model.]]></description>
+    <string-enumeration>
+      <name>registrationMethod</name>
+      <label>Method</label>
+      <description><![CDATA[uraft: the U-RAFT network (needs --model); demons: Thirion's demons; symmetricDemons: demons with symmetric forces; diffeomorphicDemons: diffeomorphic demons. The demons variants run on a 3-level pyramid after histogram matching and a light Gaussian smoothing of the speckle.]]></description>
+      <longflag>registrationMethod</longflag>
+      <default>diffeomorphicDemons</default>
+      <element>uraft</element>
+      <element>demons</element>
+      <element>symmetricDemons</element>
+      <element>diffeomorphicDemons</element>
+    </string-enumeration>
+    <file fileExtensions=".pt">
+      <name>model</name>
+      <label>Network model</label>
+      <description><![CDATA[TorchScript model of the U-RAFT network (uraft method only).]]></description>
+      <channel>input</channel>
+      <longflag>model</longflag>
+    </file>
+    <integer>
+      <name>iterations</name>
+      <label>Iterations</label>
+      <description><![CDATA[Iterations: for the demons, at each pyramid level; 0 uses the method's default (demons: 50, 30, 20 from coarse to fine).]]></description>
+      <longflag>iterations</longflag>
+      <default>0</default>
+      <constraints>
+        <minimum>0</minimum>
+        <maximum>10000</maximum>
+        <step>1</step>
+      </constraints>
+    </integer>
+  </parameters>
+
+  <parameters advanced="true">
+    <label>Advanced</label>
+    <description><![CDATA[Regularization and computation.]]></description>
+    <double>
+      <name>fieldSmoothingSigma</name>
+      <label>Field smoothing (pixels)</label>
+      <description><![CDATA[Demons: standard deviation of the Gaussian smoothing of the field after each iteration, in pixels of each pyramid level; 0 turns it off.]]></description>
+      <longflag>fieldSmoothingSigma</longflag>
+      <default>2.0</default>
+      <constraints>
+        <minimum>0</minimum>
+        <maximum>20</maximum>
+        <step>0.1</step>
+      </constraints>
+    </double>
+    <double>
+      <name>speckleSmoothingSigma</name>
+      <label>Speckle smoothing (pixels)</label>
+      <description><![CDATA[Demons: standard deviation of the Gaussian pre-smoothing of both images, in pixels; 0 turns it off.]]></description>
+      <longflag>speckleSmoothingSigma</longflag>
+      <default>1.0</default>
+      <constraints>
+        <minimum>0</minimum>
+        <maximum>10</maximum>
+        <step>0.1</step>
+      </constraints>
+    </double>
+    <integer>
+      <name>threads</name>
+      <label>Threads</label>
+      <description><![CDATA[Number of threads; 0 uses all cores.]]></description>
+      <longflag>threads</longflag>
+      <default>0</default>
+      <constraints>
+        <minimum>0</minimum>
+        <maximum>1024</maximum>
+        <step>1</step>
+      </constraints>
+    </integer>
+  </parameters>
+</executable>
