@@ -1,11 +1,13 @@
 #include "uraftImageIO.h"
 
+#include "itkDisplacementFieldTransform.h"
 #include "itkImageFileReader.h"
 #include "itkImageFileWriter.h"
 #include "itkImageIOBase.h"
 #include "itkImageIOFactory.h"
 #include "itkImageRegionIterator.h"
 #include "itkImageRegionIteratorWithIndex.h"
+#include "itkTransformFileWriter.h"
 
 #include <gtest/gtest.h>
 
@@ -151,6 +153,29 @@ TEST_P(FieldRoundTrip, KeepsVectorsAndGeometry)
 }
 
 INSTANTIATE_TEST_SUITE_P(Formats, FieldRoundTrip, ::testing::Values(".mha", ".nrrd", ".nii.gz", ".h5"));
+
+TEST_F(ImageIOTest, ReadsDoublePrecisionTransform)
+{
+  // Other tools write displacement-field transforms in double precision.
+  using DoubleField = itk::Image<itk::Vector<double, 2>, 2>;
+  auto field = DoubleField::New();
+  SetGeometry(field.GetPointer(), 9, 8);
+  itk::Vector<double, 2> v;
+  v[0] = 0.75;
+  v[1] = -1.25;
+  field->FillBuffer(v);
+  auto transform = itk::DisplacementFieldTransform<double, 2>::New();
+  transform->SetDisplacementField(field);
+  const fs::path path = m_Folder / "double.h5";
+  auto writer = itk::TransformFileWriterTemplate<double>::New();
+  writer->SetInput(transform);
+  writer->SetFileName(path.string());
+  writer->Update();
+  const auto read = uraft::ReadDisplacementField(path);
+  EXPECT_TRUE(uraft::SameGrid(field, read));
+  EXPECT_FLOAT_EQ(read->GetPixel({ { 4, 4 } })[0], 0.75f);
+  EXPECT_FLOAT_EQ(read->GetPixel({ { 4, 4 } })[1], -1.25f);
+}
 
 TEST_F(ImageIOTest, FieldFileOfVectorImageHasTwoComponents)
 {
