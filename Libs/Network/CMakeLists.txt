@@ -1,1 +1,31 @@
-# filled in by the library's owner
+# The U-RAFT network, its unsupervised losses and training, on LibTorch only (no ITK or VTK types).
+add_library(URAFTNetwork STATIC
+  src/uraftRAFTConfiguration.cxx
+  src/uraftFeatureEncoder.cxx
+  src/uraftCorrelationPyramid.cxx
+  src/uraftConvGRU.cxx
+  src/uraftUpdateBlock.cxx
+  src/uraftRAFT.cxx
+  src/uraftImagePreprocessing.cxx
+  src/uraftSpatialTransformer.cxx
+  src/uraftUnsupervisedLoss.cxx
+  src/uraftModelFile.cxx
+  src/uraftFlowEstimator.cxx
+  src/uraftTrainingSample.cxx
+  src/uraftTrainer.cxx)
+target_include_directories(URAFTNetwork PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
+target_include_directories(URAFTNetwork SYSTEM PUBLIC ${TORCH_INCLUDE_DIRS})
+target_link_libraries(URAFTNetwork PUBLIC ${TORCH_LIBRARIES})
+uraft_target_warnings(URAFTNetwork)
+
+if(BUILD_TESTING)
+  uraft_add_gtest(URAFTNetworkTests
+    SOURCES
+      test/uraftRAFTTest.cxx
+      test/uraftSpatialTransformerTest.cxx
+      test/uraftUnsupervisedLossTest.cxx
+      test/uraftModelFileTest.cxx
+      test/uraftFlowEstimatorTest.cxx
+      test/uraftTrainerTest.cxx
+    LIBRARIES URAFTNetwork)
+endif()

@@ -1,0 +1,65 @@
+#ifndef uraftFlowEstimator_h
+#define uraftFlowEstimator_h
+
+#include "uraftModelFile.h"
+
+#include <torch/torch.h>
+
+namespace uraft
+{
+
+/** "cpu" or "cuda" (also "cuda:N"); throws std::runtime_error when CUDA is requested but this LibTorch build or
+ *  machine has none. */
+torch::Device ParseDevice(const std::string & name);
+
+/** Sets LibTorch's intra-op threads (it starts with one here); 0 uses every hardware thread. */
+void SetNumberOfThreads(int threads);
+
+/** Inference with a trained model on raw 2-D images: robust intensity normalisation, padding to the network's
+ *  grid, no autograd. Images are (H, W) float tensors in any intensity range; flows are (2, H, W), x then y, in
+ *  pixels, with fixed(x) ~ moving(x + u(x)). Works for any size from MinimumSize upward; smaller images and sizes
+ *  that are not multiples of 8 are padded by replication. */
+class FlowEstimator
+{
+public:
+  static constexpr int64_t MinimumSize = 16;
+
+  explicit FlowEstimator(Model model, torch::Device device = torch::kCPU);
+
+  /** Refinement iterations (0 = the model's default) and an early stop once the mean update (pixels) is below
+   *  the tolerance (0 = always run every iteration). */
+  void SetIterations(int iterations) { m_Iterations = iterations; }
+  void SetConvergenceTolerance(double pixels) { m_ConvergenceTolerance = pixels; }
+  /** Work whose correlation volume would exceed this many bytes is refused with a clear error. */
+  void SetMemoryBudget(double bytes) { m_MemoryBudget = bytes; }
+
+  torch::Tensor Estimate(const torch::Tensor & fixed, const torch::Tensor & moving, const torch::Tensor & initialFlow = {});
+
+  /** For sequences: encodes the reference once; EstimateToReference then only encodes each moving frame. */
+  void SetReference(const torch::Tensor & fixed);
+  torch::Tensor EstimateToReference(const torch::Tensor & moving, const torch::Tensor & initialFlow = {});
+
+  const Model & GetModel() const { return m_Model; }
+  torch::Device Device() const { return m_Device; }
+  /** Iterations the last estimate ran (fewer than requested after an early stop). */
+  int LastIterations() const { return m_LastIterations; }
+
+private:
+  torch::Tensor Prepare(const torch::Tensor & image, Padding & padding) const;
+  torch::Tensor PrepareFlow(const torch::Tensor & flow) const;
+  void CheckMemory(int64_t height, int64_t width) const;
+
+  Model m_Model;
+  torch::Device m_Device;
+  int m_Iterations = 0;
+  double m_ConvergenceTolerance = 0.0;
+  double m_MemoryBudget = 4.0e9;
+  int m_LastIterations = 0;
+  FixedImageEncoding m_Reference;
+  Padding m_ReferencePadding;
+  std::vector<int64_t> m_ReferenceSize;
+};
+
+} // namespace uraft
+
+#endif

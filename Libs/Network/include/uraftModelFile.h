@@ -1,0 +1,44 @@
+#ifndef uraftModelFile_h
+#define uraftModelFile_h
+
+#include "uraftImagePreprocessing.h"
+#include "uraftRAFT.h"
+
+#include <filesystem>
+#include <string>
+
+namespace uraft
+{
+
+/** What a model file records besides the weights. */
+struct ModelMetadata
+{
+  RAFTVariant variant = RAFTVariant::Small;
+  int iterations = 12;                  ///< default refinement iterations at inference
+  IntensityNormalization normalization; ///< percentiles used in training
+  std::string trainingData;             ///< free text: data sets, command line
+  int64_t trainingSteps = 0;
+  std::string projectVersion;
+  std::string created; ///< ISO 8601 time stamp
+};
+
+struct Model
+{
+  RAFT network{ nullptr };
+  ModelMetadata metadata;
+};
+
+/** Writes weights and metadata (a LibTorch archive with a format tag), atomically. */
+void SaveModel(const Model & model, const std::filesystem::path & path);
+
+/** Loads a model file; a missing, truncated, foreign or incompatible file throws std::runtime_error with a
+ *  one-line message naming the file. The network is returned in evaluation mode on the CPU. */
+Model LoadModel(const std::filesystem::path & path);
+
+/** The model shipped with the project: $URAFT_MODEL if set, else uraft-small.pt in share/URAFT/Models beside
+ *  the running executable's bin folder (the build tree mirrors the install tree). Throws if none exists. */
+std::filesystem::path DefaultModelPath();
+
+} // namespace uraft
+
+#endif

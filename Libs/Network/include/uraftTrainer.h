@@ -1,0 +1,87 @@
+#ifndef uraftTrainer_h
+#define uraftTrainer_h
+
+#include "uraftModelFile.h"
+#include "uraftTrainingSample.h"
+#include "uraftUnsupervisedLoss.h"
+
+#include <filesystem>
+#include <fstream>
+#include <memory>
+#include <random>
+
+namespace uraft
+{
+
+struct TrainingOptions
+{
+  int64_t steps = 2000;
+  int iterations = 8;            ///< GRU iterations per training forward pass
+  int validationIterations = 12; ///< GRU iterations when validating
+  double learningRate = 4e-4;    ///< peak of the one-cycle schedule
+  double weightDecay = 1e-4;     ///< AdamW
+  double gradientClip = 1.0;     ///< max gradient norm
+  double warmupFraction = 0.05;  ///< share of steps rising to the peak rate
+  UnsupervisedLossOptions loss;
+  AugmentationOptions augmentation;
+  int64_t validationInterval = 100; ///< steps between validation EPEs (0 disables)
+  int64_t checkpointInterval = 100; ///< steps between checkpoints (0 disables)
+  std::filesystem::path checkpointDirectory; ///< empty disables checkpoints and resuming
+  std::filesystem::path logFile;             ///< CSV, one line per step; empty disables
+  uint64_t seed = 1;
+};
+
+/** Learning rate of step `step` under the linear one-cycle schedule (as RAFT: peak/25 rising to the peak over
+ *  the warm-up, then falling linearly to peak/25e4). LibTorch's C++ API has no OneCycleLR. */
+double OneCycleLearningRate(int64_t step, int64_t steps, double peak, double warmupFraction);
+
+struct TrainingProgress
+{
+  int64_t step = 0; ///< steps done
+  double loss = 0.0;
+  double similarity = 0.0; ///< 1 - MS-SSIM of the fixed image (final iteration)
+  double smoothness = 0.0;
+  double learningRate = 0.0;
+  double validationEPE = -1.0; ///< pixels; negative when not validated at this step
+  double seconds = 0.0;        ///< since the start of this run
+};
+
+/** Unsupervised U-RAFT training: cyclic MS-SSIM loss through the spatial transformer plus smoothness, over the
+ *  GRU iterations; AdamW with a one-cycle schedule and gradient clipping; checkpoints that resume exactly. */
+class Trainer
+{
+public:
+  Trainer(Model model, TrainingOptions options, SampleSource source, std::vector<TrainingSample> validation);
+  ~Trainer();
+
+  /** Restores the latest checkpoint of checkpointDirectory; false when there is none. */
+  bool Resume();
+  /** Trains up to options.steps, calling `onStep` after every step. */
+  void Run(const std::function<void(const TrainingProgress &)> & onStep = {});
+  /** One optimisation step on a batch; returns its loss terms. */
+  LossValue Step(const TrainingSample & sample);
+  /** Mean end-point error (pixels) over the validation samples. */
+  double Validate();
+
+  int64_t CompletedSteps() const { return m_Step; }
+  const Model & GetModel() const { return m_Model; }
+
+private:
+  void SaveCheckpoint() const;
+
+  Model m_Model;
+  TrainingOptions m_Options;
+  SampleSource m_Source;
+  std::vector<TrainingSample> m_Validation;
+  std::unique_ptr<torch::optim::AdamW> m_Optimizer;
+  std::mt19937_64 m_Random;
+  int64_t m_Step = 0;
+  std::ofstream m_Log;
+};
+
+/** Mean end-point error (pixels) of `model` on labelled samples. */
+double EndPointError(RAFT & model, const std::vector<TrainingSample> & samples, int iterations);
+
+} // namespace uraft
+
+#endif

@@ -1,0 +1,40 @@
+#ifndef uraftTrainingSample_h
+#define uraftTrainingSample_h
+
+#include <torch/torch.h>
+
+#include <functional>
+#include <random>
+
+namespace uraft
+{
+
+/** A batch of image pairs for training or validation. */
+struct TrainingSample
+{
+  torch::Tensor fixed;    ///< (N, 1, H, W), raw intensities; H and W multiples of 8
+  torch::Tensor moving;   ///< (N, 1, H, W)
+  torch::Tensor trueFlow; ///< (N, 2, H, W) pixels, fixed(x) ~ moving(x + u(x)); undefined for unlabelled data
+};
+
+/** Draws a training batch; the trainer owns the random generator so a run is reproducible and resumable. */
+using SampleSource = std::function<TrainingSample(std::mt19937_64 & random)>;
+
+struct AugmentationOptions
+{
+  double flipProbability = 0.5;  ///< left-right flip (depth is never flipped: it is physical)
+  double swapProbability = 0.5;  ///< exchange fixed and moving (unlabelled samples only)
+  double gainRange = 0.3;        ///< per-image gain in [1 - r, 1 + r]
+  double gammaRange = 0.25;      ///< per-image gamma in [1 - r, 1 + r] on intensities scaled to [0, 1]
+  double speckleStandardDeviation = 0.08; ///< multiplicative noise, independent per image
+};
+
+/** Photometric and geometric augmentation that keeps the true flow consistent. */
+TrainingSample Augment(const TrainingSample & sample, std::mt19937_64 & random, const AugmentationOptions & options);
+
+/** Concatenates samples along the batch axis. */
+TrainingSample ConcatenateSamples(const std::vector<TrainingSample> & samples);
+
+} // namespace uraft
+
+#endif

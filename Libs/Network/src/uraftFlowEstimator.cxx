@@ -1,0 +1,133 @@
+#include "uraftFlowEstimator.h"
+
+#include "uraftCorrelationPyramid.h"
+
+#include <thread>
+
+namespace uraft
+{
+
+namespace F = torch::nn::functional;
+
+torch::Device
+ParseDevice(const std::string & name)
+{
+  torch::Device device(torch::kCPU);
+  try
+  {
+    device = torch::Device(name);
+  }
+  catch (const std::exception &)
+  {
+    throw std::runtime_error("unknown device '" + name + "' (expected cpu or cuda)");
+  }
+  if (device.is_cuda() && !torch::cuda::is_available())
+  {
+    throw std::runtime_error("CUDA is unavailable: this LibTorch build or machine has no CUDA device; use --device cpu");
+  }
+  return device;
+}
+
+void
+SetNumberOfThreads(int threads)
+{
+  const int available = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  at::set_num_threads(threads > 0 ? threads : available);
+}
+
+FlowEstimator::FlowEstimator(Model model, torch::Device device)
+  : m_Model(std::move(model))
+  , m_Device(device)
+{
+  m_Model.network->to(m_Device);
+  m_Model.network->eval();
+}
+
+void
+FlowEstimator::CheckMemory(int64_t height, int64_t width) const
+{
+  const auto bytes =
+    CorrelationPyramid::MemoryBytes(1, height / 8, width / 8, m_Model.network->Configuration().correlationLevels);
+  if (bytes > m_MemoryBudget)
+  {
+    throw std::runtime_error("a " + std::to_string(width) + "x" + std::to_string(height) + " frame needs " +
+                             std::to_string(static_cast<int64_t>(bytes / 1e6)) +
+                             " MB of correlation volume, over the memory budget of " +
+                             std::to_string(static_cast<int64_t>(m_MemoryBudget / 1e6)) + " MB; downsample the frames");
+  }
+}
+
+torch::Tensor
+FlowEstimator::Prepare(const torch::Tensor & image, Padding & padding) const
+{
+  TORCH_CHECK(image.dim() == 2, "expected a 2-D image tensor");
+  if (image.size(0) < MinimumSize || image.size(1) < MinimumSize)
+  {
+    throw std::runtime_error("images must be at least " + std::to_string(MinimumSize) + "x" +
+                             std::to_string(MinimumSize) + " pixels");
+  }
+  auto batch = image.to(torch::kFloat).unsqueeze(0).unsqueeze(0);
+  batch = NormalizeIntensity(batch, m_Model.metadata.normalization);
+  // The 4-level pyramid needs at least 64 pixels; pad to that and to a multiple of 8.
+  padding.bottom = std::max<int64_t>(64, (image.size(0) + 7) / 8 * 8) - image.size(0);
+  padding.right = std::max<int64_t>(64, (image.size(1) + 7) / 8 * 8) - image.size(1);
+  if (padding.bottom > 0 || padding.right > 0)
+  {
+    batch = F::pad(batch, F::PadFuncOptions({ 0, padding.right, 0, padding.bottom }).mode(torch::kReplicate));
+  }
+  CheckMemory(batch.size(2), batch.size(3));
+  return batch.to(m_Device);
+}
+
+torch::Tensor
+FlowEstimator::PrepareFlow(const torch::Tensor & flow) const
+{
+  if (!flow.defined())
+  {
+    return {};
+  }
+  auto batch = flow.to(torch::kFloat).unsqueeze(0);
+  if (m_ReferencePadding.bottom > 0 || m_ReferencePadding.right > 0)
+  {
+    batch = F::pad(batch,
+                   F::PadFuncOptions({ 0, m_ReferencePadding.right, 0, m_ReferencePadding.bottom }).mode(torch::kReplicate));
+  }
+  return batch.to(m_Device);
+}
+
+torch::Tensor
+FlowEstimator::Estimate(const torch::Tensor & fixed, const torch::Tensor & moving, const torch::Tensor & initialFlow)
+{
+  SetReference(fixed);
+  return EstimateToReference(moving, initialFlow);
+}
+
+void
+FlowEstimator::SetReference(const torch::Tensor & fixed)
+{
+  torch::InferenceMode inference;
+  auto batch = Prepare(fixed, m_ReferencePadding);
+  m_Reference = m_Model.network->EncodeFixed(batch);
+  m_ReferenceSize = { fixed.size(0), fixed.size(1) };
+}
+
+torch::Tensor
+FlowEstimator::EstimateToReference(const torch::Tensor & moving, const torch::Tensor & initialFlow)
+{
+  TORCH_CHECK(m_Reference.features.defined(), "no reference image set");
+  if (moving.dim() != 2 || moving.size(0) != m_ReferenceSize[0] || moving.size(1) != m_ReferenceSize[1])
+  {
+    throw std::runtime_error("the moving image must have the size of the fixed image");
+  }
+  torch::InferenceMode inference;
+  Padding padding;
+  auto movingFeatures = m_Model.network->EncodeMoving(Prepare(moving, padding));
+  const int iterations = m_Iterations > 0 ? m_Iterations : m_Model.metadata.iterations;
+  auto prediction = m_Model.network->Refine(
+    m_Reference, movingFeatures, iterations, PrepareFlow(initialFlow), /*keepAllIterations=*/false, m_ConvergenceTolerance);
+  m_LastIterations = prediction.iterationsRun;
+  auto flow = Unpad(prediction.flows.back(), m_ReferencePadding).squeeze(0);
+  return flow.to(torch::kCPU).contiguous();
+}
+
+} // namespace uraft

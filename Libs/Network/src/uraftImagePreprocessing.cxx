@@ -1,0 +1,56 @@
+#include "uraftImagePreprocessing.h"
+
+namespace uraft
+{
+
+namespace F = torch::nn::functional;
+
+torch::Tensor
+NormalizeIntensity(const torch::Tensor & images, const IntensityNormalization & normalization)
+{
+  const auto n = images.size(0);
+  auto flat = images.reshape({ n, -1 }).to(torch::kFloat);
+  auto valid = torch::isfinite(flat);
+  auto lowerQuantile = torch::empty({ n, 1 }, flat.options());
+  auto upperQuantile = torch::empty({ n, 1 }, flat.options());
+  for (int64_t i = 0; i < n; ++i)
+  {
+    auto values = flat[i].masked_select(valid[i]);
+    if (values.numel() == 0)
+    {
+      lowerQuantile[i] = 0.0;
+      upperQuantile[i] = 0.0;
+      continue;
+    }
+    // A strided subsample keeps the percentile cheap on large frames.
+    const int64_t stride = std::max<int64_t>(1, values.numel() / 65536);
+    auto sample = values.slice(0, 0, values.numel(), stride);
+    lowerQuantile[i] = torch::quantile(sample, normalization.lowerPercentile / 100.0);
+    upperQuantile[i] = torch::quantile(sample, normalization.upperPercentile / 100.0);
+  }
+  auto range = upperQuantile - lowerQuantile;
+  auto scale = torch::where(range > 1e-6, 2.0 / range, torch::zeros_like(range));
+  auto normalized = (torch::where(valid, flat, lowerQuantile) - lowerQuantile) * scale - 1.0;
+  normalized = torch::where(range > 1e-6, normalized, torch::zeros_like(normalized));
+  return normalized.reshape(images.sizes());
+}
+
+torch::Tensor
+PadToMultiple(const torch::Tensor & images, int64_t multiple, Padding & padding)
+{
+  padding.bottom = (multiple - images.size(2) % multiple) % multiple;
+  padding.right = (multiple - images.size(3) % multiple) % multiple;
+  if (padding.bottom == 0 && padding.right == 0)
+  {
+    return images;
+  }
+  return F::pad(images, F::PadFuncOptions({ 0, padding.right, 0, padding.bottom }).mode(torch::kReplicate));
+}
+
+torch::Tensor
+Unpad(const torch::Tensor & images, const Padding & padding)
+{
+  return images.slice(2, 0, images.size(2) - padding.bottom).slice(3, 0, images.size(3) - padding.right);
+}
+
+} // namespace uraft

@@ -1,0 +1,23 @@
+#include "uraftSpatialTransformer.h"
+
+#include "uraftCorrelationPyramid.h"
+
+namespace uraft
+{
+
+namespace F = torch::nn::functional;
+
+torch::Tensor
+WarpImage(const torch::Tensor & images, const torch::Tensor & flow)
+{
+  const auto height = images.size(2);
+  const auto width = images.size(3);
+  auto positions = CoordinateGrid(flow.size(0), height, width, flow.options()) + flow;
+  auto x = positions.select(1, 0) * (2.0 / std::max<int64_t>(width - 1, 1)) - 1.0;
+  auto y = positions.select(1, 1) * (2.0 / std::max<int64_t>(height - 1, 1)) - 1.0;
+  return F::grid_sample(images,
+                        torch::stack({ x, y }, -1),
+                        F::GridSampleFuncOptions().mode(torch::kBilinear).padding_mode(torch::kBorder).align_corners(true));
+}
+
+} // namespace uraft

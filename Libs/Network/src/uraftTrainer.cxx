@@ -1,0 +1,242 @@
+#include "uraftTrainer.h"
+
+#include "uraftImagePreprocessing.h"
+#include "uraftSpatialTransformer.h"
+
+#include <chrono>
+#include <sstream>
+
+namespace uraft
+{
+namespace
+{
+
+torch::Tensor
+Normalize(const torch::Tensor & images, const Model & model)
+{
+  return NormalizeIntensity(images, model.metadata.normalization);
+}
+
+const char * const LogHeader = "step,loss,similarity,smoothness,learning_rate,validation_epe,seconds";
+
+} // namespace
+
+double
+OneCycleLearningRate(int64_t step, int64_t steps, double peak, double warmupFraction)
+{
+  const double initial = peak / 25.0;
+  const double final = initial / 1.0e4;
+  const double warmup = std::max(1.0, warmupFraction * static_cast<double>(steps));
+  const double t = static_cast<double>(step);
+  if (t < warmup)
+  {
+    return initial + (peak - initial) * t / warmup;
+  }
+  const double remaining = std::max(1.0, static_cast<double>(steps) - warmup);
+  return peak + (final - peak) * std::min(1.0, (t - warmup) / remaining);
+}
+
+double
+EndPointError(RAFT & model, const std::vector<TrainingSample> & samples, int iterations)
+{
+  if (samples.empty())
+  {
+    return -1.0;
+  }
+  const bool training = model->is_training();
+  model->eval();
+  double sum = 0.0;
+  int64_t count = 0;
+  {
+    torch::NoGradGuard noGrad;
+    for (const auto & sample : samples)
+    {
+      TORCH_CHECK(sample.trueFlow.defined(), "validation samples need a true flow");
+      auto fixed = NormalizeIntensity(sample.fixed);
+      auto moving = NormalizeIntensity(sample.moving);
+      auto prediction = model->forward(fixed, moving, iterations, {}, false);
+      auto error = (prediction.flows.back() - sample.trueFlow).pow(2).sum(1).sqrt();
+      sum += error.sum().item<double>();
+      count += error.numel();
+    }
+  }
+  model->train(training);
+  return sum / static_cast<double>(count);
+}
+
+Trainer::Trainer(Model model, TrainingOptions options, SampleSource source, std::vector<TrainingSample> validation)
+  : m_Model(std::move(model))
+  , m_Options(std::move(options))
+  , m_Source(std::move(source))
+  , m_Validation(std::move(validation))
+  , m_Random(m_Options.seed)
+{
+  torch::manual_seed(m_Options.seed);
+  m_Optimizer = std::make_unique<torch::optim::AdamW>(
+    m_Model.network->parameters(),
+    torch::optim::AdamWOptions(m_Options.learningRate).weight_decay(m_Options.weightDecay).eps(1e-8));
+}
+
+Trainer::~Trainer() = default;
+
+bool
+Trainer::Resume()
+{
+  const auto directory = m_Options.checkpointDirectory;
+  if (directory.empty() || !std::filesystem::exists(directory / "state.txt"))
+  {
+    return false;
+  }
+  auto loaded = LoadModel(directory / "model.pt");
+  if (loaded.metadata.variant != m_Model.metadata.variant)
+  {
+    throw std::runtime_error("checkpoint in " + directory.string() + " holds a " + ToString(loaded.metadata.variant) +
+                             " model, not " + ToString(m_Model.metadata.variant));
+  }
+  {
+    torch::NoGradGuard noGrad;
+    auto source = loaded.network->parameters();
+    auto target = m_Model.network->parameters();
+    for (size_t i = 0; i < target.size(); ++i)
+    {
+      target[i].copy_(source[i]);
+    }
+    auto sourceBuffers = loaded.network->buffers();
+    auto targetBuffers = m_Model.network->buffers();
+    for (size_t i = 0; i < targetBuffers.size(); ++i)
+    {
+      targetBuffers[i].copy_(sourceBuffers[i]);
+    }
+  }
+  torch::load(*m_Optimizer, (directory / "optimizer.pt").string());
+  std::ifstream state(directory / "state.txt");
+  state >> m_Step >> m_Random;
+  if (!state)
+  {
+    throw std::runtime_error("corrupt training state in " + (directory / "state.txt").string());
+  }
+  torch::manual_seed(m_Options.seed + static_cast<uint64_t>(m_Step));
+  return true;
+}
+
+void
+Trainer::SaveCheckpoint() const
+{
+  const auto directory = m_Options.checkpointDirectory;
+  std::filesystem::create_directories(directory);
+  Model snapshot = m_Model;
+  snapshot.metadata.trainingSteps = m_Step;
+  SaveModel(snapshot, directory / "model.pt");
+  torch::save(*m_Optimizer, (directory / "optimizer.pt.partial").string());
+  std::filesystem::rename(directory / "optimizer.pt.partial", directory / "optimizer.pt");
+  {
+    std::ofstream state(directory / "state.txt.partial");
+    state << m_Step << '\n' << m_Random << '\n';
+  }
+  std::filesystem::rename(directory / "state.txt.partial", directory / "state.txt");
+}
+
+LossValue
+Trainer::Step(const TrainingSample & raw)
+{
+  m_Model.network->train();
+  const auto sample = Augment(raw, m_Random, m_Options.augmentation);
+  const auto fixed = Normalize(sample.fixed, m_Model);
+  const auto moving = Normalize(sample.moving, m_Model);
+
+  auto forward = m_Model.network(fixed, moving, m_Options.iterations);
+  auto value = DirectionalLoss(forward.flows, fixed, moving, m_Options.loss);
+  if (m_Options.loss.cyclic)
+  {
+    // U-RAFT's cycle: I_f' = STN(u_fm, I_m) must map back onto I_m through the flow estimated for (I_m, I_f').
+    auto fixedPrime = WarpImage(moving, forward.flows.back());
+    auto backward = m_Model.network(moving, fixedPrime, m_Options.iterations);
+    auto cycle = DirectionalLoss(backward.flows, moving, fixedPrime, m_Options.loss);
+    value.total = 0.5 * (value.total + cycle.total);
+  }
+
+  for (auto & group : m_Optimizer->param_groups())
+  {
+    static_cast<torch::optim::AdamWOptions &>(group.options())
+      .lr(OneCycleLearningRate(m_Step, m_Options.steps, m_Options.learningRate, m_Options.warmupFraction));
+  }
+  m_Optimizer->zero_grad();
+  value.total.backward();
+  torch::nn::utils::clip_grad_norm_(m_Model.network->parameters(), m_Options.gradientClip);
+  m_Optimizer->step();
+  ++m_Step;
+  return value;
+}
+
+double
+Trainer::Validate()
+{
+  return EndPointError(m_Model.network, m_Validation, m_Options.validationIterations);
+}
+
+void
+Trainer::Run(const std::function<void(const TrainingProgress &)> & onStep)
+{
+  if (!m_Options.logFile.empty())
+  {
+    if (m_Options.logFile.has_parent_path())
+    {
+      std::filesystem::create_directories(m_Options.logFile.parent_path());
+    }
+    const bool fresh = m_Step == 0 || !std::filesystem::exists(m_Options.logFile);
+    m_Log.open(m_Options.logFile, fresh ? std::ios::trunc : std::ios::app);
+    if (!m_Log)
+    {
+      throw std::runtime_error("cannot write training log " + m_Options.logFile.string());
+    }
+    if (fresh)
+    {
+      m_Log << LogHeader << '\n';
+    }
+  }
+  const auto start = std::chrono::steady_clock::now();
+  while (m_Step < m_Options.steps)
+  {
+    const double learningRate = OneCycleLearningRate(m_Step, m_Options.steps, m_Options.learningRate, m_Options.warmupFraction);
+    const auto value = Step(m_Source(m_Random));
+    if (!std::isfinite(value.total.item<double>()))
+    {
+      throw std::runtime_error("training diverged at step " + std::to_string(m_Step) + " (non-finite loss)");
+    }
+    TrainingProgress progress;
+    progress.step = m_Step;
+    progress.loss = value.total.item<double>();
+    progress.similarity = value.similarity;
+    progress.smoothness = value.smoothness;
+    progress.learningRate = learningRate;
+    const bool last = m_Step == m_Options.steps;
+    if (m_Options.validationInterval > 0 && (m_Step % m_Options.validationInterval == 0 || last))
+    {
+      progress.validationEPE = Validate();
+    }
+    progress.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    if (m_Log)
+    {
+      m_Log << progress.step << ',' << progress.loss << ',' << progress.similarity << ',' << progress.smoothness << ','
+            << progress.learningRate << ',';
+      if (progress.validationEPE >= 0.0)
+      {
+        m_Log << progress.validationEPE;
+      }
+      m_Log << ',' << progress.seconds << '\n';
+      m_Log.flush();
+    }
+    if (!m_Options.checkpointDirectory.empty() && m_Options.checkpointInterval > 0 &&
+        (m_Step % m_Options.checkpointInterval == 0 || last))
+    {
+      SaveCheckpoint();
+    }
+    if (onStep)
+    {
+      onStep(progress);
+    }
+  }
+  m_Model.metadata.trainingSteps = m_Step;
+}
+
+} // namespace uraft

@@ -1,0 +1,90 @@
+#include "uraftFlowEstimator.h"
+
+#include <gtest/gtest.h>
+
+using namespace uraft;
+
+namespace
+{
+
+Model
+UntrainedModel()
+{
+  torch::manual_seed(2);
+  Model model;
+  model.network = RAFT(RAFTConfiguration::For(RAFTVariant::Small));
+  model.metadata.iterations = 2;
+  return model;
+}
+
+} // namespace
+
+TEST(FlowEstimator, AnySizeFromTheMinimumGivesAFlowOfThatSize)
+{
+  FlowEstimator estimator(UntrainedModel());
+  for (auto size : std::vector<std::pair<int64_t, int64_t>>{ { 16, 16 }, { 37, 50 }, { 72, 64 } })
+  {
+    auto fixed = torch::rand({ size.first, size.second }) * 255;
+    auto moving = torch::rand({ size.first, size.second }) * 255;
+    auto flow = estimator.Estimate(fixed, moving);
+    EXPECT_EQ(flow.sizes(), (std::vector<int64_t>{ 2, size.first, size.second }));
+    EXPECT_TRUE(torch::isfinite(flow).all().item<bool>());
+  }
+  EXPECT_THROW(estimator.Estimate(torch::rand({ 8, 40 }), torch::rand({ 8, 40 })), std::runtime_error);
+  EXPECT_THROW(estimator.Estimate(torch::rand({ 40, 40 }), torch::rand({ 40, 48 })), std::runtime_error);
+}
+
+TEST(FlowEstimator, ConstantAndNaNImagesDoNotBreakIt)
+{
+  FlowEstimator estimator(UntrainedModel());
+  auto constant = torch::full({ 32, 32 }, 7.0);
+  EXPECT_TRUE(torch::isfinite(estimator.Estimate(constant, constant)).all().item<bool>());
+  auto withNaN = torch::rand({ 32, 32 });
+  withNaN[3][4] = std::numeric_limits<float>::quiet_NaN();
+  EXPECT_TRUE(torch::isfinite(estimator.Estimate(withNaN, withNaN)).all().item<bool>());
+}
+
+TEST(FlowEstimator, ReusesTheReferenceAcrossFrames)
+{
+  FlowEstimator estimator(UntrainedModel());
+  auto reference = torch::rand({ 48, 48 });
+  auto frame = torch::rand({ 48, 48 });
+  estimator.SetReference(reference);
+  auto viaReference = estimator.EstimateToReference(frame);
+  auto direct = estimator.Estimate(reference, frame);
+  EXPECT_TRUE(torch::allclose(viaReference, direct, 1e-5, 1e-5));
+}
+
+TEST(FlowEstimator, MemoryBudgetRefusesHugeFramesClearly)
+{
+  FlowEstimator estimator(UntrainedModel());
+  estimator.SetMemoryBudget(1e6);
+  try
+  {
+    estimator.Estimate(torch::rand({ 256, 256 }), torch::rand({ 256, 256 }));
+    FAIL() << "no error";
+  }
+  catch (const std::runtime_error & error)
+  {
+    EXPECT_NE(std::string(error.what()).find("memory budget"), std::string::npos);
+  }
+}
+
+TEST(FlowEstimator, CudaRequestIsClearOnACpuBuild)
+{
+  if (torch::cuda::is_available())
+  {
+    GTEST_SKIP() << "CUDA is available here";
+  }
+  try
+  {
+    ParseDevice("cuda");
+    FAIL() << "no error";
+  }
+  catch (const std::runtime_error & error)
+  {
+    EXPECT_NE(std::string(error.what()).find("CUDA is unavailable"), std::string::npos);
+  }
+  EXPECT_TRUE(ParseDevice("cpu").is_cpu());
+  EXPECT_THROW(ParseDevice("tpu"), std::runtime_error);
+}

@@ -1,0 +1,100 @@
+#include "uraftModelFile.h"
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+
+using namespace uraft;
+
+namespace
+{
+
+std::filesystem::path
+TemporaryFile(const std::string & name)
+{
+  auto folder = std::filesystem::temp_directory_path() / ("uraft-model-test-" + std::to_string(::getpid()));
+  std::filesystem::create_directories(folder);
+  return folder / name;
+}
+
+Model
+RandomModel(RAFTVariant variant)
+{
+  torch::manual_seed(11);
+  Model model;
+  model.metadata.variant = variant;
+  model.metadata.iterations = 7;
+  model.metadata.trainingData = "unit test";
+  model.metadata.projectVersion = "0.1.0";
+  model.network = RAFT(RAFTConfiguration::For(variant));
+  model.network->eval();
+  return model;
+}
+
+} // namespace
+
+TEST(ModelFile, RoundTripKeepsWeightsAndMetadata)
+{
+  for (auto variant : { RAFTVariant::Small, RAFTVariant::Full })
+  {
+    auto model = RandomModel(variant);
+    const auto path = TemporaryFile("model-" + ToString(variant) + ".pt");
+    SaveModel(model, path);
+    auto loaded = LoadModel(path);
+    EXPECT_EQ(loaded.metadata.variant, variant);
+    EXPECT_EQ(loaded.metadata.iterations, 7);
+    EXPECT_EQ(loaded.metadata.trainingData, "unit test");
+    torch::NoGradGuard noGrad;
+    auto a = torch::randn({ 1, 1, 64, 64 });
+    auto b = torch::randn({ 1, 1, 64, 64 });
+    auto expected = model.network->forward(a, b, 2, {}, false).flows.back();
+    auto actual = loaded.network->forward(a, b, 2, {}, false).flows.back();
+    EXPECT_TRUE(torch::allclose(expected, actual, 1e-5, 1e-5));
+  }
+}
+
+TEST(ModelFile, MissingForeignAndTruncatedFilesFailClearly)
+{
+  auto expectMessage = [](const std::filesystem::path & path, const std::string & fragment) {
+    try
+    {
+      LoadModel(path);
+      FAIL() << "no error for " << path;
+    }
+    catch (const std::runtime_error & error)
+    {
+      const std::string message = error.what();
+      EXPECT_NE(message.find(fragment), std::string::npos) << message;
+      EXPECT_EQ(message.find('\n'), std::string::npos) << "message is not one line: " << message;
+    }
+  };
+  expectMessage(TemporaryFile("absent.pt"), "does not exist");
+
+  const auto text = TemporaryFile("foreign.pt");
+  std::ofstream(text) << "this is not a model\n";
+  expectMessage(text, "not a U-RAFT model file");
+
+  const auto good = TemporaryFile("good.pt");
+  SaveModel(RandomModel(RAFTVariant::Small), good);
+  const auto truncated = TemporaryFile("truncated.pt");
+  std::filesystem::copy_file(good, truncated, std::filesystem::copy_options::overwrite_existing);
+  std::filesystem::resize_file(truncated, std::filesystem::file_size(good) / 2);
+  expectMessage(truncated, "not a U-RAFT model file");
+
+  // A LibTorch archive without the U-RAFT format tag.
+  const auto other = TemporaryFile("other.pt");
+  torch::save(torch::ones({ 3 }), other.string());
+  expectMessage(other, "not a U-RAFT model file");
+}
+
+TEST(ModelFile, WritesAtomically)
+{
+  const auto path = TemporaryFile("atomic.pt");
+  SaveModel(RandomModel(RAFTVariant::Small), path);
+  for (const auto & entry : std::filesystem::directory_iterator(path.parent_path()))
+  {
+    EXPECT_EQ(entry.path().string().find(".partial"), std::string::npos) << entry.path();
+  }
+  EXPECT_THROW(SaveModel(RandomModel(RAFTVariant::Small), "/nonexistent-folder/model.pt"), std::runtime_error);
+}

@@ -1,0 +1,82 @@
+#include "uraftCorrelationPyramid.h"
+#include "uraftRAFT.h"
+
+#include <gtest/gtest.h>
+
+using namespace uraft;
+
+TEST(RAFT, ParameterCountsMatchThePublishedVariants)
+{
+  RAFT small(RAFTConfiguration::For(RAFTVariant::Small));
+  RAFT full(RAFTConfiguration::For(RAFTVariant::Full));
+  // RAFT-small has 0.99 M and RAFT 5.26 M parameters for RGB input; one input channel removes a few hundred.
+  EXPECT_NEAR(small->NumberOfParameters() / 1e6, 0.99, 0.05);
+  EXPECT_NEAR(full->NumberOfParameters() / 1e6, 5.26, 0.10);
+}
+
+TEST(RAFT, ForwardGivesFullResolutionFlowPerIteration)
+{
+  for (auto variant : { RAFTVariant::Small, RAFTVariant::Full })
+  {
+    torch::manual_seed(0);
+    RAFT model(RAFTConfiguration::For(variant));
+    model->eval();
+    torch::NoGradGuard noGrad;
+    auto fixed = torch::randn({ 2, 1, 64, 80 });
+    auto moving = torch::randn({ 2, 1, 64, 80 });
+    auto prediction = model(fixed, moving, 3);
+    ASSERT_EQ(prediction.flows.size(), 3u);
+    EXPECT_EQ(prediction.flows.back().sizes(), (std::vector<int64_t>{ 2, 2, 64, 80 }));
+    EXPECT_EQ(prediction.lowResolutionFlow.sizes(), (std::vector<int64_t>{ 2, 2, 8, 10 }));
+    EXPECT_TRUE(torch::isfinite(prediction.flows.back()).all().item<bool>());
+  }
+}
+
+TEST(RAFT, RejectsSizesThatAreNotMultiplesOfEight)
+{
+  RAFT model(RAFTConfiguration::For(RAFTVariant::Small));
+  EXPECT_THROW(model(torch::randn({ 1, 1, 60, 64 }), torch::randn({ 1, 1, 60, 64 }), 1), c10::Error);
+}
+
+TEST(RAFT, ConvergenceToleranceStopsEarlyAndKeepsTheLastFlow)
+{
+  torch::manual_seed(0);
+  RAFT model(RAFTConfiguration::For(RAFTVariant::Small));
+  model->eval();
+  torch::NoGradGuard noGrad;
+  auto image = torch::randn({ 1, 1, 64, 64 });
+  auto prediction = model->forward(image, image, 20, {}, false, /*convergenceTolerance=*/1e9);
+  EXPECT_EQ(prediction.iterationsRun, 1);
+  EXPECT_EQ(prediction.flows.size(), 1u);
+}
+
+TEST(RAFT, WarmStartFlowIsTheStartingEstimate)
+{
+  auto flow = torch::full({ 1, 2, 64, 64 }, 4.0);
+  auto low = DownsampleFlow(flow);
+  EXPECT_EQ(low.sizes(), (std::vector<int64_t>{ 1, 2, 8, 8 }));
+  EXPECT_NEAR(low.mean().item<double>(), 0.5, 1e-6);
+}
+
+TEST(CorrelationPyramid, CentreOfTheWindowIsTheScaledDotProduct)
+{
+  torch::manual_seed(1);
+  auto a = torch::randn({ 1, 16, 8, 8 });
+  auto b = torch::randn({ 1, 16, 8, 8 });
+  CorrelationPyramid pyramid(a, b, 2, 1);
+  auto lookup = pyramid.Lookup(CoordinateGrid(1, 8, 8, a.options()));
+  ASSERT_EQ(lookup.sizes(), (std::vector<int64_t>{ 1, 2 * 9, 8, 8 }));
+  // Window index 4 is the centre (dx = dy = 0) of level 0.
+  auto expected = (a * b).sum(1) / 4.0;
+  EXPECT_TRUE(torch::allclose(lookup.select(1, 4), expected[0], 1e-4, 1e-5));
+  // Neighbour to the right (dx = +1, dy = 0) is window index 5.
+  auto shifted = (a.slice(3, 0, 7) * b.slice(3, 1, 8)).sum(1) / 4.0;
+  EXPECT_TRUE(torch::allclose(lookup.select(1, 5).slice(2, 0, 7), shifted[0], 1e-4, 1e-5));
+}
+
+TEST(CorrelationPyramid, MemoryGrowsWithTheSquareOfThePixelCount)
+{
+  const double small = CorrelationPyramid::MemoryBytes(1, 32, 32, 4);
+  const double large = CorrelationPyramid::MemoryBytes(1, 64, 64, 4);
+  EXPECT_NEAR(large / small, 16.0, 1e-9);
+}

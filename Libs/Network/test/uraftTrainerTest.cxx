@@ -1,0 +1,98 @@
+#include "uraftSpatialTransformer.h"
+#include "uraftTrainer.h"
+
+#include <gtest/gtest.h>
+
+using namespace uraft;
+
+namespace
+{
+
+/** A textured 64x64 pair whose moving image is the fixed one shifted by a random sub-pixel translation. */
+TrainingSample
+ShiftedTexture(std::mt19937_64 & random)
+{
+  const auto seed = static_cast<int64_t>(random() >> 1);
+  auto generator = at::detail::createCPUGenerator(seed);
+  auto texture = torch::nn::functional::avg_pool2d(at::rand({ 2, 1, 80, 80 }, generator),
+                                                   torch::nn::functional::AvgPool2dFuncOptions(3).stride(1));
+  auto moving = texture.slice(2, 4, 68).slice(3, 4, 68) * 255;
+  auto flow = torch::zeros({ 2, 2, 64, 64 });
+  flow.select(1, 0).fill_(1.5);
+  flow.select(1, 1).fill_(-1.0);
+  return { WarpImage(moving, flow), moving, flow };
+}
+
+} // namespace
+
+TEST(OneCycleLearningRate, RisesThenFalls)
+{
+  EXPECT_NEAR(OneCycleLearningRate(0, 100, 1.0, 0.1), 1.0 / 25.0, 1e-12);
+  EXPECT_NEAR(OneCycleLearningRate(10, 100, 1.0, 0.1), 1.0, 1e-12);
+  EXPECT_LT(OneCycleLearningRate(100, 100, 1.0, 0.1), 1e-4);
+  EXPECT_GT(OneCycleLearningRate(50, 100, 1.0, 0.1), OneCycleLearningRate(80, 100, 1.0, 0.1));
+}
+
+TEST(Trainer, AFewStepsOnATinyCropLowerTheLoss)
+{
+  at::set_num_threads(2);
+  torch::manual_seed(4);
+  Model model;
+  model.network = RAFT(RAFTConfiguration::For(RAFTVariant::Small));
+  TrainingOptions options;
+  options.steps = 40;
+  options.iterations = 3;
+  options.learningRate = 4e-4;
+  options.warmupFraction = 0.1;
+  options.validationInterval = 0;
+  options.augmentation.speckleStandardDeviation = 0.0;
+  options.augmentation.swapProbability = 0.0;
+  std::mt19937_64 fixedRandom(9);
+  const auto sample = ShiftedTexture(fixedRandom);
+  Trainer trainer(model, options, [&](std::mt19937_64 &) { return sample; }, { sample });
+
+  std::vector<double> losses;
+  trainer.Run([&](const TrainingProgress & progress) { losses.push_back(progress.loss); });
+  ASSERT_EQ(losses.size(), 40u);
+  const double first = (losses[0] + losses[1] + losses[2]) / 3.0;
+  const double last = (losses[37] + losses[38] + losses[39]) / 3.0;
+  EXPECT_LT(last, 0.8 * first) << "first " << first << " last " << last;
+}
+
+TEST(Trainer, ResumesFromItsCheckpoint)
+{
+  at::set_num_threads(2);
+  const auto folder = std::filesystem::temp_directory_path() / ("uraft-trainer-test-" + std::to_string(::getpid()));
+  std::filesystem::remove_all(folder);
+  auto makeTrainer = [&](int64_t steps) {
+    torch::manual_seed(4);
+    Model model;
+    model.network = RAFT(RAFTConfiguration::For(RAFTVariant::Small));
+    TrainingOptions options;
+    options.steps = steps;
+    options.iterations = 2;
+    options.validationInterval = 2;
+    options.checkpointInterval = 2;
+    options.checkpointDirectory = folder;
+    options.logFile = folder / "log.csv";
+    options.loss.cyclic = false;
+    std::mt19937_64 random(1);
+    auto validation = ShiftedTexture(random);
+    return std::make_unique<Trainer>(model, options, ShiftedTexture, std::vector<TrainingSample>{ validation });
+  };
+  makeTrainer(2)->Run();
+  auto resumed = makeTrainer(4);
+  ASSERT_TRUE(resumed->Resume());
+  EXPECT_EQ(resumed->CompletedSteps(), 2);
+  resumed->Run();
+  EXPECT_EQ(resumed->CompletedSteps(), 4);
+  std::ifstream log(folder / "log.csv");
+  std::string line;
+  int lines = 0;
+  while (std::getline(log, line))
+  {
+    ++lines;
+  }
+  EXPECT_EQ(lines, 5); // header and four steps
+  EXPECT_GE(resumed->Validate(), 0.0);
+}
