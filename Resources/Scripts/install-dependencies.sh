@@ -4,7 +4,7 @@ set -euo pipefail
 
 packages=(
   cmake ninja-build g++ pkg-config
-  libinsighttoolkit5-dev          # ITK 5.2
+  libinsighttoolkit5-dev libfftw3-dev  # ITK 5.2 (its FFT module links FFTW)
   libvtk9-dev libx11-dev libglew-dev  # VTK 9.1 and the targets its CMake config asks for
   libeigen3-dev
   libopencv-dev                   # OpenCV 4.6: DIS/Farneback flow, video I/O
