@@ -194,15 +194,17 @@ MakeFrame(const TImage3 * image)
   return frame;
 }
 
+/** Writes through AtomicOutput. Compression pays for 8-bit images; float data (speckle, displacements) barely
+ *  compresses and would only slow writing down. */
 template <typename TImage>
 void
-WriteAtomically(const TImage * image, const std::filesystem::path & path)
+WriteAtomically(const TImage * image, const std::filesystem::path & path, bool compress)
 {
   AtomicOutput output(path);
   auto writer = itk::ImageFileWriter<TImage>::New();
   writer->SetInput(image);
   writer->SetFileName(output.TemporaryPath().string());
-  writer->SetUseCompression(true);
+  writer->SetUseCompression(compress);
   try
   {
     writer->Update();
@@ -511,12 +513,12 @@ WriteSequence(const ImageSequence & sequence, const std::filesystem::path & path
       out[i] = static_cast<unsigned char>(std::clamp(std::lround(value), 0L, 255L));
     }
     bytes->SetMetaDataDictionary(dictionary);
-    WriteAtomically(bytes.GetPointer(), path);
+    WriteAtomically(bytes.GetPointer(), path, true);
   }
   else
   {
     stack->SetMetaDataDictionary(dictionary);
-    WriteAtomically(stack.GetPointer(), path);
+    WriteAtomically(stack.GetPointer(), path, false);
   }
 }
 
@@ -563,7 +565,7 @@ WriteDisplacementFieldSequence(const DisplacementFieldSequence & sequence, const
     AddTimestamps(dictionary, timestamps);
     stack->SetMetaDataDictionary(dictionary);
   }
-  WriteAtomically(stack.GetPointer(), path);
+  WriteAtomically(stack.GetPointer(), path, false);
 }
 
 DisplacementFieldSequence

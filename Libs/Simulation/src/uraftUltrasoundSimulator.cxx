@@ -401,7 +401,12 @@ UltrasoundSimulator::Implementation::Render(const DisplacementFieldType * displa
   const double fraction = std::clamp(outOfPlaneFraction, 0.0, 1.0);
 
   // 1. Complex baseband echoes of all scatterers, splatted at their sub-sample positions.
-  std::vector<float> buffer(2 * static_cast<std::size_t>(bufferWidth) * bufferHeight, 0.0f);
+  // Scratch memory is kept per thread: fresh megabytes per frame would cost more in page faults than the work.
+  thread_local std::vector<float> buffer;
+  thread_local std::vector<float> axial;
+  thread_local std::vector<float> lateral;
+  thread_local std::vector<float> envelope;
+  buffer.assign(2 * static_cast<std::size_t>(bufferWidth) * bufferHeight, 0.0f);
   SplatSet(buffer.data(), diffuse, sampler.get(), fraction > 0.0 ? &threshold : nullptr, fraction, true);
   if (fraction > 0.0)
   {
@@ -441,7 +446,7 @@ UltrasoundSimulator::Implementation::Render(const DisplacementFieldType * displa
 
   // 2. Axial point spread function (pulse envelope), rows of the view only.
   const std::size_t rowFloats = 2 * static_cast<std::size_t>(bufferWidth);
-  std::vector<float> axial(rowFloats * rfHeight, 0.0f);
+  axial.assign(rowFloats * rfHeight, 0.0f);
   const int axialRadius = padZ;
   for (int row = 0; row < rfHeight; ++row)
   {
@@ -460,8 +465,8 @@ UltrasoundSimulator::Implementation::Render(const DisplacementFieldType * displa
   // 3. Lateral beam profile of each depth, electronic noise, envelope detection, and 4. area sampling of the
   // envelope by the pixels (the scanner's anti-aliasing before display).
   const std::size_t outFloats = 2 * static_cast<std::size_t>(rfWidth);
-  std::vector<float> lateral(outFloats);
-  std::vector<float> envelope(static_cast<std::size_t>(p.width) * p.height, 0.0f);
+  lateral.resize(outFloats);
+  envelope.assign(static_cast<std::size_t>(p.width) * p.height, 0.0f);
   const float decimation = 1.0f / static_cast<float>(overX * overZ);
   Random noise(DeriveSeed(DeriveSeed(p.seed, 4), noiseSeed));
   const auto noiseSigma = static_cast<float>(p.noise / std::sqrt(2.0));
