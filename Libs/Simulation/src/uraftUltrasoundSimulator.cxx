@@ -189,7 +189,7 @@ UltrasoundSimulator::Implementation::Implementation(const UltrasoundSimulatorPar
   focus = p.focusDepth > 0.0 ? p.focusDepth : 0.45 * depth;
   // The beam widens away from the focus over about the depth of field, 7 wavelength F-number^2.
   rayleigh = 7.0 * wavelength * p.fNumber * p.fNumber;
-  attenuationPerMm = 2.0 * p.attenuation * p.centerFrequency / 100.0 * std::log(10.0) / 20.0;
+  attenuationPerMm = 2.0 * p.attenuation * p.centerFrequency / 10.0 * std::log(10.0) / 20.0; // dB/cm -> Np/mm
 
   // RF sampling fine enough for the point spread function and for the pixels to average the envelope over their
   // footprint (anti-aliasing).

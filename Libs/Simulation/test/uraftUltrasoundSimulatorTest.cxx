@@ -187,6 +187,23 @@ TEST(UltrasoundSimulator, BeamWidensAwayFromFocus)
   EXPECT_LT(LateralCorrelationLength(shallow, 55, 65), LateralCorrelationLength(deep, 55, 65));
 }
 
+TEST(UltrasoundSimulator, DepthGainCompensatesAttenuation)
+{
+  // 0.5 dB/(cm MHz) at 5 MHz: 5 dB per cm round trip. Without time-gain compensation the depth darkens by that.
+  auto p = Small(Tissue::Liver, 250);
+  p.noise = 0.0;
+  const auto compensated = RowMeans(UltrasoundSimulator(p).Render());
+  p.depthGain = false;
+  const auto attenuated = RowMeans(UltrasoundSimulator(p).Render());
+  auto band = [](const std::vector<double> & means, unsigned first, unsigned last) {
+    return std::accumulate(means.begin() + first, means.begin() + last, 0.0) / (last - first);
+  };
+  const double drop = band(compensated, 100, 120) - band(attenuated, 100, 120);
+  const double expected = 0.5 * 5.0 * 2.0 * 2.2 * 255.0 / p.dynamicRange; // 11 dB at 22 mm, in gray levels
+  EXPECT_NEAR(drop, expected, 0.2 * expected);
+  EXPECT_NEAR(band(compensated, 2, 6), band(attenuated, 2, 6), 3.0);
+}
+
 TEST(UltrasoundSimulator, SameSeedIsBitIdenticalOtherSeedDiffers)
 {
   const auto p = Small(Tissue::Lung, 96);
