@@ -30,8 +30,10 @@ find_package(ITK 5.2 REQUIRED COMPONENTS
   ITKDisplacementField ITKPDEDeformableRegistration ITKImageCompare ITKSmoothing ITKTransform ITKStatistics
   ITKThresholding ITKImageFeature ITKIOImageBase ITKTestKernel)
 include(${ITK_USE_FILE})
+# As system headers, so the project's warnings stay about the project's code.
+include_directories(SYSTEM ${ITK_INCLUDE_DIRS})
 find_package(VTK 9.1 REQUIRED COMPONENTS
-  CommonCore CommonDataModel CommonExecutionModel CommonMath CommonTransforms FiltersGeneral ImagingCore IOImage)
+  CommonCore CommonDataModel CommonExecutionModel CommonMath CommonTransforms FiltersGeneral FiltersHybrid ImagingCore IOImage)
 find_package(Torch REQUIRED)
 find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc video videoio)
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)

@@ -1,3 +1,11 @@
+# Shipped models, mirrored into the build tree as in the install tree (<prefix>/share/URAFT/Models beside
+# <prefix>/bin), where uraft::DefaultModelPath() finds them.
+file(GLOB uraft_shipped_models CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/Models/*.pt")
+foreach(model IN LISTS uraft_shipped_models)
+  configure_file("${model}" "${PROJECT_BINARY_DIR}/share/URAFT/Models/" COPYONLY)
+endforeach()
+install(FILES ${uraft_shipped_models} DESTINATION ${CMAKE_INSTALL_DATADIR}/URAFT/Models)
+
 # The main job: simulate a breathing lung sequence and register its frames to frame 0.
 set(main_dir "${PROJECT_BINARY_DIR}/MainJob")
 if(NOT TARGET SimulateRespiratoryUltrasound OR NOT TARGET URAFTRegistration)

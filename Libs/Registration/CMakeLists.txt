@@ -3,16 +3,18 @@
 # The target is URAFTRegistrationLib because the command-line module Modules/CLI/URAFTRegistration owns the name
 # URAFTRegistration (the executable).
 add_library(URAFTRegistrationLib STATIC
-  src/uraftDemonsRegistration.cxx)
+  src/uraftDemonsRegistration.cxx
+  src/uraftTensorImageBridge.cxx)
 target_include_directories(URAFTRegistrationLib PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
-target_link_libraries(URAFTRegistrationLib PUBLIC URAFTCommon ${ITK_LIBRARIES})
+target_link_libraries(URAFTRegistrationLib PUBLIC URAFTCommon URAFTNetwork ${ITK_LIBRARIES})
 uraft_target_warnings(URAFTRegistrationLib)
 
 if(BUILD_TESTING)
   set(URAFTRegistrationTests_SOURCES
-    test/uraftDemonsRegistrationTest.cxx)
+    test/uraftDemonsRegistrationTest.cxx
+    test/itkURAFTImageRegistrationFilterTest.cxx)
   uraft_add_gtest(URAFTRegistrationTests
     SOURCES ${URAFTRegistrationTests_SOURCES}
-    LIBRARIES URAFTRegistrationLib URAFTMetrics)
+    LIBRARIES URAFTRegistrationLib URAFTMetrics URAFTSimulation)
 endif()

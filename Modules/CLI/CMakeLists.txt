@@ -1,2 +1,3 @@
 add_subdirectory(SimulateRespiratoryUltrasound)
 add_subdirectory(URAFTRegistration)
+add_subdirectory(URAFTTrain)

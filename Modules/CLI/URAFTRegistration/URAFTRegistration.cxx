@@ -11,6 +11,7 @@
 #include "uraftRegistrationMetrics.h"
 
 #include "itkLinearInterpolateImageFunction.h"
+#include "itkURAFTImageRegistrationFilter.h"
 #include "itkMultiThreaderBase.h"
 #include "itkWarpImageFilter.h"
 
@@ -33,13 +34,44 @@ ImageType::Pointer Warp(const ImageType * moving, const DisplacementFieldType * 
   return warp->GetOutput();
 }
 
+/** Forwards an ITK filter's progress to the Slicer progress protocol. */
+itk::CStyleCommand::Pointer ProgressCommand(cli::ProgressReporter & progress)
+{
+  auto command = itk::CStyleCommand::New();
+  command->SetClientData(&progress);
+  command->SetCallback([](itk::Object * caller, const itk::EventObject &, void * reporter) {
+    const double fraction = static_cast<itk::ProcessObject *>(caller)->GetProgress();
+    static_cast<cli::ProgressReporter *>(reporter)->StageProgress(fraction);
+    static_cast<cli::ProgressReporter *>(reporter)->Progress(0.05 + 0.85 * fraction);
+  });
+  return command;
+}
+
+DisplacementFieldType::Pointer RegisterWithURAFT(const cli::Arguments & a, const ImageType * fixed,
+                                                 const ImageType * moving, itk::Command * observer)
+{
+  auto filter = itk::URAFTImageRegistrationFilter<ImageType, ImageType, DisplacementFieldType>::New();
+  filter->SetFixedImage(fixed);
+  filter->SetMovingImage(moving);
+  filter->SetModelFileName(a.HasValue("model") ? a.GetString("model") : std::string());
+  filter->SetNumberOfIterations(static_cast<unsigned int>(a.GetInt("iterations")));
+  filter->SetNumberOfThreads(a.GetInt("threads"));
+  filter->SetDevice(a.GetString("device"));
+  filter->AddObserver(itk::ProgressEvent(), observer);
+  filter->Update();
+  DisplacementFieldType::Pointer field = filter->GetOutput();
+  field->DisconnectPipeline();
+  return field;
+}
+
 DisplacementFieldType::Pointer Register(const cli::Arguments & a, const ImageType * fixed, const ImageType * moving,
                                         cli::ProgressReporter & progress)
 {
   const std::string method = a.GetString("registrationMethod");
+  const auto observer = ProgressCommand(progress);
   if (method == "uraft")
   {
-    throw std::runtime_error("the uraft method is not available in this build");
+    return RegisterWithURAFT(a, fixed, moving, observer);
   }
   DemonsParameters p;
   p.variant = DemonsVariantFromString(method);
@@ -49,14 +81,7 @@ DisplacementFieldType::Pointer Register(const cli::Arguments & a, const ImageTyp
   }
   p.fieldSmoothingSigma = a.GetDouble("fieldSmoothingSigma");
   p.speckleSmoothingSigma = a.GetDouble("speckleSmoothingSigma");
-  auto command = itk::CStyleCommand::New();
-  command->SetClientData(&progress);
-  command->SetCallback([](itk::Object * caller, const itk::EventObject &, void * reporter) {
-    const double fraction = static_cast<itk::ProcessObject *>(caller)->GetProgress();
-    static_cast<cli::ProgressReporter *>(reporter)->StageProgress(fraction);
-    static_cast<cli::ProgressReporter *>(reporter)->Progress(0.05 + 0.85 * fraction);
-  });
-  return RegisterWithDemons(fixed, moving, p, command);
+  return RegisterWithDemons(fixed, moving, p, observer);
 }
 
 } // namespace

@@ -72,9 +72,9 @@
     <string-enumeration>
       <name>registrationMethod</name>
       <label>Method</label>
-      <description><![CDATA[uraft: the U-RAFT network (needs --model); demons: Thirion's demons; symmetricDemons: demons with symmetric forces; diffeomorphicDemons: diffeomorphic demons. The demons variants run on a 3-level pyramid after histogram matching and a light Gaussian smoothing of the speckle.]]></description>
+      <description><![CDATA[uraft: the U-RAFT network (the shipped model unless --model is given); demons: Thirion's demons; symmetricDemons: demons with symmetric forces; diffeomorphicDemons: diffeomorphic demons. The demons variants run on a 3-level pyramid after histogram matching and a light Gaussian smoothing of the speckle.]]></description>
       <longflag>registrationMethod</longflag>
-      <default>diffeomorphicDemons</default>
+      <default>uraft</default>
       <element>uraft</element>
       <element>demons</element>
       <element>symmetricDemons</element>
@@ -83,14 +83,14 @@
     <file fileExtensions=".pt">
       <name>model</name>
       <label>Network model</label>
-      <description><![CDATA[TorchScript model of the U-RAFT network (uraft method only).]]></description>
+      <description><![CDATA[U-RAFT model file written by URAFTTrain (uraft method only); empty uses the model shipped with the project.]]></description>
       <channel>input</channel>
       <longflag>model</longflag>
     </file>
     <integer>
       <name>iterations</name>
       <label>Iterations</label>
-      <description><![CDATA[Iterations: for the demons, at each pyramid level; 0 uses the method's default (demons: 50, 30, 20 from coarse to fine).]]></description>
+      <description><![CDATA[Iterations: for uraft, refinement steps of the network's update operator; for the demons, at each pyramid level; 0 uses the method's default (uraft: the model's, 12 for the shipped model; demons: 50, 30, 20 from coarse to fine).]]></description>
       <longflag>iterations</longflag>
       <default>0</default>
       <constraints>
@@ -140,5 +140,14 @@
         <step>1</step>
       </constraints>
     </integer>
+    <string-enumeration>
+      <name>device</name>
+      <label>Device</label>
+      <description><![CDATA[Where the uraft network runs: cpu, or cuda where LibTorch was built with CUDA.]]></description>
+      <longflag>device</longflag>
+      <default>cpu</default>
+      <element>cpu</element>
+      <element>cuda</element>
+    </string-enumeration>
   </parameters>
 </executable>

@@ -134,7 +134,7 @@ TEST_F(RegistrationCLI, FieldAlignsImagesInPhysicalSpace)
 {
   const Result r = Run({ "--fixedVolume", In("fixed.mha"), "--movingVolume", In("moving.mha"),
                          "--outputDisplacementFieldVolume", In("field.mha"), "--outputVolume", In("warped.mha"),
-                         "--returnparameterfile", In("results.txt") });
+                         "--registrationMethod", "diffeomorphicDemons", "--returnparameterfile", In("results.txt") });
   ASSERT_EQ(r.exitCode, 0) << r.err;
   EXPECT_NE(r.out.find("<filter-start>"), std::string::npos) << r.out;
   EXPECT_NE(r.out.find("<filter-progress>"), std::string::npos);
@@ -227,14 +227,38 @@ TEST_F(RegistrationCLI, MissingInputFails)
   EXPECT_EQ(names, (std::vector<std::string>{ "fixed.mha", "moving.mha" }));
 }
 
-TEST_F(RegistrationCLI, NetworkMethodIsNotAvailableYet)
+TEST_F(RegistrationCLI, ForeignModelFileFailsClearly)
 {
+  std::ofstream(m_Folder / "foreign.pt") << "not a model\n";
   const Result r = Run({ "--fixedVolume", In("fixed.mha"), "--movingVolume", In("moving.mha"),
-                         "--outputDisplacementFieldVolume", In("field.mha"), "--registrationMethod", "uraft" });
+                         "--outputDisplacementFieldVolume", In("field.mha"), "--registrationMethod", "uraft",
+                         "--model", In("foreign.pt") });
   EXPECT_EQ(r.exitCode, 1);
   ExpectOneErrorLine(r);
-  EXPECT_NE(r.err.find("the uraft method is not available in this build"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("not a U-RAFT model file"), std::string::npos) << r.err;
   EXPECT_FALSE(fs::exists(m_Folder / "field.mha"));
+}
+
+TEST_F(RegistrationCLI, NetworkFieldAlignsImagesInPhysicalSpace)
+{
+  if (!fs::exists(fs::path(URAFT_BINARY_DIR) / "share" / "URAFT" / "Models" / "uraft-small.pt"))
+  {
+    GTEST_SKIP() << "no shipped model in the build tree";
+  }
+  const Result r = Run({ "--fixedVolume", In("fixed.mha"), "--movingVolume", In("moving.mha"),
+                         "--outputDisplacementFieldVolume", In("field.mha"), "--threads", "2" });
+  ASSERT_EQ(r.exitCode, 0) << r.err;
+  const auto field = ReadDisplacementField(m_Folder / "field.mha");
+  ASSERT_TRUE(SameGrid(field, m_Fixed));
+  auto zero = DisplacementFieldType::New();
+  zero->CopyInformation(field);
+  zero->SetRegions(field->GetLargestPossibleRegion());
+  zero->Allocate();
+  zero->FillBuffer(VectorType(0.0f));
+  const double epe = MeanEndPointError(field, m_Truth, Inner());
+  const double identity = MeanEndPointError(zero, m_Truth, Inner());
+  std::cout << "uraft through the CLI: EPE " << epe << " mm (identity " << identity << " mm)\n";
+  EXPECT_LT(epe, 0.5 * identity);
 }
 
 TEST_F(RegistrationCLI, UsageErrors)

@@ -1,0 +1,11 @@
+# Training data for the U-RAFT network: simulated labelled pairs and unlabelled pairs from recorded sequences.
+add_library(URAFTTraining STATIC src/uraftTrainingData.cxx)
+target_include_directories(URAFTTraining PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
+target_link_libraries(URAFTTraining PUBLIC URAFTNetwork URAFTCommon PRIVATE URAFTSimulation URAFTRegistrationLib)
+uraft_target_warnings(URAFTTraining)
+
+if(BUILD_TESTING)
+  uraft_add_gtest(URAFTTrainingTests
+    SOURCES test/uraftTrainingDataTest.cxx
+    LIBRARIES URAFTTraining URAFTNetwork)
+endif()

@@ -1,0 +1,60 @@
+#ifndef uraftTrainingData_h
+#define uraftTrainingData_h
+
+#include "uraftImageTypes.h"
+#include "uraftTrainingSample.h"
+
+#include <cstdint>
+#include <utility>
+#include <vector>
+
+namespace uraft
+{
+
+/** Seeds from this value up are drawn for training; smaller seeds are held out for validation and tests. */
+constexpr std::uint64_t FirstTrainingSeed = std::uint64_t{ 1 } << 40;
+
+/** Simulated pairs: a tissue rendered at rest (fixed) and after a random smooth deformation with out-of-plane
+ *  decorrelation and fresh electronic noise (moving), with the exact flow. */
+struct SimulatedPairOptions
+{
+  int64_t size = 128; ///< square crop, a multiple of 8
+  int batchSize = 4;
+  double minimumSpacing = 0.15; ///< mm
+  double maximumSpacing = 0.30;
+  double maximumDisplacement = 3.0;  ///< mm: upper bound of a pair's peak displacement
+  double minimumCorrelationLength = 4.0; ///< mm: shortest wavelength of the deformation
+  double maximumCorrelationLength = 16.0;
+  double maximumOutOfPlane = 0.2; ///< fraction of scatterers replaced
+};
+
+/** One labelled pair (batch of one) for `seed`; deterministic. */
+TrainingSample SimulatePair(const SimulatedPairOptions & options, std::uint64_t seed);
+
+/** Batches of simulated pairs with seeds drawn at or above FirstTrainingSeed. */
+SampleSource MakeSimulatedPairSource(const SimulatedPairOptions & options);
+
+/** `count` labelled pairs with seeds firstSeed, firstSeed + 1, ... (below FirstTrainingSeed: never trained on). */
+std::vector<TrainingSample> MakeSimulatedValidationSet(const SimulatedPairOptions & options, int count,
+                                                       std::uint64_t firstSeed = 1);
+
+/** Unlabelled pairs of frames from recorded sequences: random frame gaps in both directions, random crops
+ *  (optionally of a downsampled frame) that lie mostly inside the imaged area. */
+struct SequencePairOptions
+{
+  int64_t size = 128;
+  int batchSize = 4;
+  int maximumFrameGap = 3;
+  double maximumDownsampling = 2.0; ///< crops cover size x f pixels of the frame, f in [1, this], then resized
+  double minimumContent = 0.8;      ///< share of crop pixels brighter than the background
+};
+
+/** Keeps the frames as tensors; throws std::invalid_argument if no sequence has two frames of at least `size`. */
+SampleSource MakeSequencePairSource(const std::vector<ImageSequence> & sequences, const SequencePairOptions & options);
+
+/** Each batch comes from one source, chosen with the given weights. */
+SampleSource MixSources(std::vector<std::pair<SampleSource, double>> weightedSources);
+
+} // namespace uraft
+
+#endif

@@ -1,0 +1,104 @@
+#include "uraftSpatialTransformer.h"
+#include "uraftTrainingData.h"
+
+#include <gtest/gtest.h>
+
+using namespace uraft;
+
+namespace
+{
+
+double
+Correlation(const torch::Tensor & a, const torch::Tensor & b)
+{
+  auto x = a.flatten() - a.mean();
+  auto y = b.flatten() - b.mean();
+  return ((x * y).sum() / (x.norm() * y.norm())).item<double>();
+}
+
+} // namespace
+
+TEST(SimulatedPairs, TrueFlowWarpsTheMovingImageOntoTheFixedOne)
+{
+  SimulatedPairOptions options;
+  options.size = 96;
+  options.maximumOutOfPlane = 0.0;
+  double before = 0.0, after = 0.0;
+  for (std::uint64_t seed = 1; seed <= 3; ++seed)
+  {
+    const auto sample = SimulatePair(options, seed);
+    ASSERT_EQ(sample.fixed.sizes(), (std::vector<int64_t>{ 1, 1, 96, 96 }));
+    ASSERT_EQ(sample.trueFlow.sizes(), (std::vector<int64_t>{ 1, 2, 96, 96 }));
+    // Compare away from the border, where the warp reads outside the image.
+    auto inner = [](const torch::Tensor & t) { return t.slice(2, 16, 80).slice(3, 16, 80); };
+    before += Correlation(inner(sample.fixed), inner(sample.moving));
+    after += Correlation(inner(sample.fixed), inner(WarpImage(sample.moving, sample.trueFlow)));
+  }
+  EXPECT_GT(after / 3, 0.8);
+  EXPECT_GT(after - before, 0.1);
+}
+
+TEST(SimulatedPairs, AreDeterministicAndHeldOutSeedsAreSmall)
+{
+  SimulatedPairOptions options;
+  options.size = 64;
+  const auto a = SimulatePair(options, 7);
+  const auto b = SimulatePair(options, 7);
+  EXPECT_TRUE(torch::equal(a.moving, b.moving));
+  EXPECT_TRUE(torch::equal(a.trueFlow, b.trueFlow));
+  EXPECT_FALSE(torch::equal(a.moving, SimulatePair(options, 8).moving));
+  EXPECT_THROW(MakeSimulatedValidationSet(options, 2, FirstTrainingSeed - 1), std::invalid_argument);
+  options.batchSize = 2;
+  std::mt19937_64 random(3);
+  const auto batch = MakeSimulatedPairSource(options)(random);
+  EXPECT_EQ(batch.fixed.size(0), 2);
+}
+
+TEST(SequencePairs, CropFramesInsideTheImagedArea)
+{
+  ImageSequence sequence;
+  for (int t = 0; t < 5; ++t)
+  {
+    auto frame = ImageType::New();
+    ImageType::SizeType size{ { 200, 150 } };
+    frame->SetRegions(size);
+    frame->Allocate();
+    frame->FillBuffer(0.0f);
+    // Bright content only in the left 120 columns; the rest is background.
+    for (unsigned y = 0; y < 150; ++y)
+    {
+      for (unsigned x = 0; x < 120; ++x)
+      {
+        frame->SetPixel({ { x, y } }, 50.0f + static_cast<float>((x * 7 + y * 13 + t) % 100));
+      }
+    }
+    sequence.frames.push_back(frame);
+    sequence.timestamps.push_back(0.1 * t);
+  }
+  SequencePairOptions options;
+  options.size = 64;
+  options.batchSize = 3;
+  options.maximumDownsampling = 1.5;
+  const auto source = MakeSequencePairSource({ sequence }, options);
+  std::mt19937_64 random(5);
+  const auto batch = source(random);
+  EXPECT_EQ(batch.fixed.sizes(), (std::vector<int64_t>{ 3, 1, 64, 64 }));
+  EXPECT_FALSE(batch.trueFlow.defined());
+  EXPECT_GT((batch.fixed > 2.0).to(torch::kFloat).mean().item<double>(), 0.8);
+  EXPECT_THROW(MakeSequencePairSource({}, options), std::invalid_argument);
+}
+
+TEST(MixSources, DrawsFromEverySourceByWeight)
+{
+  int first = 0, second = 0;
+  SampleSource a = [&](std::mt19937_64 &) { ++first; return TrainingSample{}; };
+  SampleSource b = [&](std::mt19937_64 &) { ++second; return TrainingSample{}; };
+  auto mixed = MixSources({ { a, 3.0 }, { b, 1.0 } });
+  std::mt19937_64 random(1);
+  for (int i = 0; i < 400; ++i)
+  {
+    mixed(random);
+  }
+  EXPECT_NEAR(first / 400.0, 0.75, 0.08);
+  EXPECT_THROW(MixSources({}), std::invalid_argument);
+}

@@ -1,0 +1,2 @@
+# Command-line module: unsupervised training of the U-RAFT network.
+uraft_add_cli_module(URAFTTrain LIBRARIES URAFTTraining URAFTNetwork URAFTCommon)

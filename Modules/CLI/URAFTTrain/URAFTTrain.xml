@@ -1,0 +1,224 @@
+<?xml version="1.0" encoding="utf-8"?>
+<executable>
+  <category>Registration.U-RAFT</category>
+  <title>U-RAFT Training</title>
+  <description><![CDATA[Trains a U-RAFT network without labels: the cyclic multi-scale SSIM loss through a spatial transformer plus flow smoothness, over the GRU iterations. Training pairs come from recorded 2D+t ultrasound sequences (consecutive frames at several gaps, both directions) and from the project's B-mode simulator; validation end-point error is measured on held-out simulated pairs with known motion.]]></description>
+  <version>0.1.0</version>
+  <documentation-url>https://github.com/uraft/uraft/blob/main/Docs/Training.md</documentation-url>
+  <license>BSD-3-Clause</license>
+  <contributor>U-RAFT developers</contributor>
+  <acknowledgements><![CDATA[RAFT: Teed and Deng, ECCV 2020. MS-SSIM: Wang, Simoncelli and Bovik, 2003.]]></acknowledgements>
+  <parameters>
+    <label>Data</label>
+    <description><![CDATA[Training data and the model to write]]></description>
+    <file fileExtensions=".pt">
+      <name>outputModel</name>
+      <label>Output model</label>
+      <longflag>outputModel</longflag>
+      <channel>output</channel>
+      <description><![CDATA[Trained model file (weights and metadata)]]></description>
+    </file>
+    <file multiple="true" fileExtensions=".mha,.mhd,.nrrd,.nii,.nii.gz,.mp4,.avi">
+      <name>trainingSequences</name>
+      <label>Training sequences</label>
+      <longflag>trainingSequences</longflag>
+      <channel>input</channel>
+      <description><![CDATA[2D+t sequences (PLUS .igs.mha, 3-D .mha/.nrrd, .mp4/.avi); repeat the flag for several]]></description>
+    </file>
+    <double>
+      <name>simulatedFraction</name>
+      <label>Simulated share</label>
+      <longflag>simulatedFraction</longflag>
+      <description><![CDATA[Share of batches drawn from the simulator (1 when no sequence is given)]]></description>
+      <default>0.5</default>
+      <constraints><minimum>0</minimum><maximum>1</maximum></constraints>
+    </double>
+    <integer>
+      <name>cropSize</name>
+      <label>Crop size</label>
+      <longflag>cropSize</longflag>
+      <description><![CDATA[Square training crops, pixels (a multiple of 8; MS-SSIM uses 4 scales below 161 px)]]></description>
+      <default>128</default>
+      <constraints><minimum>64</minimum><maximum>512</maximum></constraints>
+    </integer>
+    <integer>
+      <name>maximumFrameGap</name>
+      <label>Largest frame gap</label>
+      <longflag>maximumFrameGap</longflag>
+      <description><![CDATA[Pairs of recorded frames are 1 to this many frames apart]]></description>
+      <default>3</default>
+      <constraints><minimum>1</minimum><maximum>50</maximum></constraints>
+    </integer>
+  </parameters>
+  <parameters>
+    <label>Network and optimisation</label>
+    <description><![CDATA[Variant, schedule and loss]]></description>
+    <string-enumeration>
+      <name>variant</name>
+      <label>Variant</label>
+      <longflag>variant</longflag>
+      <description><![CDATA[RAFT small (1.0 M parameters) or full (5.3 M)]]></description>
+      <default>small</default>
+      <element>small</element>
+      <element>full</element>
+    </string-enumeration>
+    <integer>
+      <name>steps</name>
+      <label>Steps</label>
+      <longflag>steps</longflag>
+      <description><![CDATA[Optimisation steps]]></description>
+      <default>2000</default>
+      <constraints><minimum>1</minimum><maximum>10000000</maximum></constraints>
+    </integer>
+    <integer>
+      <name>batchSize</name>
+      <label>Batch size</label>
+      <longflag>batchSize</longflag>
+      <description><![CDATA[Pairs per step]]></description>
+      <default>4</default>
+      <constraints><minimum>1</minimum><maximum>256</maximum></constraints>
+    </integer>
+    <integer>
+      <name>iterations</name>
+      <label>Training iterations</label>
+      <longflag>iterations</longflag>
+      <description><![CDATA[GRU refinement iterations per training forward pass]]></description>
+      <default>6</default>
+      <constraints><minimum>1</minimum><maximum>32</maximum></constraints>
+    </integer>
+    <integer>
+      <name>modelIterations</name>
+      <label>Inference iterations</label>
+      <longflag>modelIterations</longflag>
+      <description><![CDATA[Default refinement iterations recorded in the model for inference and validation]]></description>
+      <default>12</default>
+      <constraints><minimum>1</minimum><maximum>64</maximum></constraints>
+    </integer>
+    <double>
+      <name>learningRate</name>
+      <label>Peak learning rate</label>
+      <longflag>learningRate</longflag>
+      <description><![CDATA[Peak of the one-cycle schedule (AdamW)]]></description>
+      <default>0.0004</default>
+      <constraints><minimum>0</minimum><maximum>1</maximum></constraints>
+    </double>
+    <double>
+      <name>weightDecay</name>
+      <label>Weight decay</label>
+      <longflag>weightDecay</longflag>
+      <description><![CDATA[AdamW weight decay]]></description>
+      <default>0.0001</default>
+    </double>
+    <double>
+      <name>gradientClip</name>
+      <label>Gradient clip</label>
+      <longflag>gradientClip</longflag>
+      <description><![CDATA[Largest gradient norm]]></description>
+      <default>1.0</default>
+    </double>
+    <double>
+      <name>smoothnessWeight</name>
+      <label>Smoothness weight</label>
+      <longflag>smoothnessWeight</longflag>
+      <description><![CDATA[Weight of first-order flow smoothness relative to 1 - MS-SSIM]]></description>
+      <default>0.05</default>
+      <constraints><minimum>0</minimum><maximum>100</maximum></constraints>
+    </double>
+    <double>
+      <name>edgeAwareness</name>
+      <label>Edge awareness</label>
+      <longflag>edgeAwareness</longflag>
+      <description><![CDATA[Edge-aware smoothness exp(-a |grad I|); 0 disables]]></description>
+      <default>0</default>
+      <constraints><minimum>0</minimum><maximum>1000</maximum></constraints>
+    </double>
+    <boolean>
+      <name>cyclicLoss</name>
+      <label>Cyclic loss</label>
+      <longflag>cyclicLoss</longflag>
+      <description><![CDATA[Add the moving-image cycle of the U-RAFT loss (--cyclicLoss=false for the fixed-image term only)]]></description>
+      <default>true</default>
+    </boolean>
+    <integer>
+      <name>seed</name>
+      <label>Seed</label>
+      <longflag>seed</longflag>
+      <description><![CDATA[Seed of weights, sampling and augmentation]]></description>
+      <default>1</default>
+      <constraints><minimum>0</minimum></constraints>
+    </integer>
+    <integer>
+      <name>threads</name>
+      <label>Threads</label>
+      <longflag>threads</longflag>
+      <description><![CDATA[LibTorch threads; 0 uses every core]]></description>
+      <default>0</default>
+      <constraints><minimum>0</minimum><maximum>256</maximum></constraints>
+    </integer>
+  </parameters>
+  <parameters advanced="true">
+    <label>Validation and checkpoints</label>
+    <description><![CDATA[Held-out simulated pairs, checkpoints and the log]]></description>
+    <integer>
+      <name>validationInterval</name>
+      <label>Validation interval</label>
+      <longflag>validationInterval</longflag>
+      <description><![CDATA[Steps between validation end-point errors (0 disables)]]></description>
+      <default>100</default>
+      <constraints><minimum>0</minimum></constraints>
+    </integer>
+    <integer>
+      <name>validationPairs</name>
+      <label>Validation pairs</label>
+      <longflag>validationPairs</longflag>
+      <description><![CDATA[Held-out simulated pairs (seeds 1..N, never used in training)]]></description>
+      <default>8</default>
+      <constraints><minimum>1</minimum><maximum>1000</maximum></constraints>
+    </integer>
+    <directory>
+      <name>checkpointDirectory</name>
+      <label>Checkpoint folder</label>
+      <longflag>checkpointDirectory</longflag>
+      <channel>output</channel>
+      <description><![CDATA[Folder for checkpoints (model, optimiser, sampler state); needed by --resume]]></description>
+    </directory>
+    <integer>
+      <name>checkpointInterval</name>
+      <label>Checkpoint interval</label>
+      <longflag>checkpointInterval</longflag>
+      <description><![CDATA[Steps between checkpoints]]></description>
+      <default>100</default>
+      <constraints><minimum>1</minimum></constraints>
+    </integer>
+    <boolean>
+      <name>resume</name>
+      <label>Resume</label>
+      <longflag>resume</longflag>
+      <description><![CDATA[Continue from the checkpoint in --checkpointDirectory if there is one]]></description>
+      <default>false</default>
+    </boolean>
+    <file fileExtensions=".csv">
+      <name>log</name>
+      <label>Log</label>
+      <longflag>log</longflag>
+      <channel>output</channel>
+      <description><![CDATA[CSV with loss, learning rate and validation end-point error per step]]></description>
+    </file>
+  </parameters>
+  <parameters>
+    <label>Results</label>
+    <description><![CDATA[Return values]]></description>
+    <double>
+      <name>validationEndPointError</name>
+      <label>Validation EPE (px)</label>
+      <channel>output</channel>
+      <description><![CDATA[Mean end-point error on the validation pairs after training, pixels]]></description>
+    </double>
+    <integer>
+      <name>completedSteps</name>
+      <label>Completed steps</label>
+      <channel>output</channel>
+      <description><![CDATA[Optimisation steps done]]></description>
+    </integer>
+  </parameters>
+</executable>
