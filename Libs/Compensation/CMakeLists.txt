@@ -1,0 +1,19 @@
+# Respiratory motion compensation of 2D+t ultrasound: registration of every frame to a reference (U-RAFT or the
+# demons baselines), compensated sequence, residual motion, respiratory spectrum and rate. Logic only (no GUI).
+add_library(URAFTCompensation STATIC
+  src/uraftMotionCompensation.cxx
+  src/uraftRespiratorySpectrum.cxx)
+target_include_directories(URAFTCompensation PUBLIC
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
+target_link_libraries(URAFTCompensation
+  PUBLIC URAFTCommon URAFTRegistrationLib URAFTMetrics ${ITK_LIBRARIES}
+  PRIVATE VTK::CommonMath VTK::CommonCore Eigen3::Eigen)
+uraft_target_warnings(URAFTCompensation)
+
+if(BUILD_TESTING)
+  uraft_add_gtest(URAFTCompensationTests
+    SOURCES
+      test/uraftRespiratorySpectrumTest.cxx
+      test/uraftMotionCompensationTest.cxx
+    LIBRARIES URAFTCompensation URAFTSimulation URAFTMetrics URAFTNetwork)
+endif()

@@ -1,0 +1,155 @@
+#ifndef uraftMotionCompensation_h
+#define uraftMotionCompensation_h
+
+#include "uraftDemonsRegistration.h"
+#include "uraftImageTypes.h"
+#include "uraftMetricRegion.h"
+#include "uraftRespiratorySpectrum.h"
+
+#include <cstddef>
+#include <functional>
+#include <memory>
+#include <optional>
+#include <string>
+#include <string_view>
+#include <vector>
+
+namespace uraft
+{
+
+class FlowEstimator;
+
+/** Registration methods of the motion compensation. */
+enum class CompensationMethod
+{
+  URAFT,              ///< itk::URAFTImageRegistrationFilter (the U-RAFT network)
+  Demons,             ///< Thirion's demons (RegisterWithDemons)
+  SymmetricDemons,    ///< demons with symmetric forces
+  DiffeomorphicDemons ///< diffeomorphic demons
+};
+
+/** "uraft", "demons", "symmetricDemons", "diffeomorphicDemons". */
+std::string ToString(CompensationMethod method);
+/** Inverse of ToString; throws std::invalid_argument naming the accepted values. */
+CompensationMethod CompensationMethodFromString(std::string_view name);
+
+/** Settings of the respiratory motion compensation of a 2D+t sequence. */
+struct CompensationParameters
+{
+  CompensationMethod method = CompensationMethod::URAFT;
+  /** Index of the frame every other frame is registered to. */
+  std::size_t referenceFrame = 0;
+
+  /** uraft: the model file; empty uses the shipped model (DefaultModelPath). Ignored when flowEstimator is set. */
+  std::string modelFileName;
+  /** uraft: a loaded network, shared by every frame's filter (loaded once from modelFileName when null). */
+  std::shared_ptr<FlowEstimator> flowEstimator;
+  /** uraft: refinement iterations (0: the model's default); demons: iterations at every pyramid level
+   *  (0: demons.iterations). */
+  unsigned int iterations = 0;
+  /** uraft: LibTorch threads (0: all cores). The demons use ITK's global default number of threads. */
+  int threads = 0;
+  /** Start each frame's registration from the previous frame's field (the neighbour on the reference's side):
+   *  respiratory motion changes little between frames, so this speeds up convergence and avoids local minima. */
+  bool warmStart = true;
+  /** Settings of the demons methods (the variant is taken from `method`). */
+  DemonsParameters demons;
+
+  /** Register the compensated frames to the reference again to measure the residual motion. */
+  bool computeResidual = true;
+  /** Pixels over which mean displacements and the respiratory signal are computed. */
+  MetricRegion region;
+  SpectrumParameters spectrum;
+  RespiratorySignalMethod signalMethod = RespiratorySignalMethod::PrincipalComponent;
+  /** Point (mm, physical) whose displacement is followed through the sequence; unset: the image centre. */
+  std::optional<itk::Point<double, 2>> trackPoint;
+  /** Frames per second of the analysis; <= 0: the sequence's (ImageSequence::FrameRate). */
+  double frameRate = 0.0;
+};
+
+/** Progress of CompensateRespiratoryMotion, reported after every registered frame. */
+struct CompensationProgress
+{
+  enum class Stage
+  {
+    Registration, ///< registering the frames to the reference
+    Residual,     ///< registering the compensated frames to the reference
+    Analysis      ///< statistics and spectra
+  };
+  Stage stage = Stage::Registration;
+  std::size_t framesDone = 0;   ///< frames finished in this stage
+  std::size_t framesTotal = 0;  ///< frames of this stage
+  double fraction = 0.0;        ///< overall progress in [0, 1]
+};
+using CompensationProgressCallback = std::function<void(const CompensationProgress &)>;
+
+/** Registers every frame to the reference frame: field i (on the reference grid, mm) satisfies
+ *  reference(x) ~ frame_i(x + u_i(x)); u_ref = 0. With warmStart, frames are processed outward from the reference
+ *  and each starts from its neighbour's field. `callback(done, total)` runs after every frame. Throws
+ *  std::invalid_argument for an empty sequence or a reference frame out of range, std::runtime_error (or
+ *  itk::ExceptionObject) from the registration. */
+DisplacementFieldSequence RegisterSequence(const ImageSequence & sequence, const CompensationParameters & parameters,
+                                           const std::function<void(std::size_t, std::size_t)> & callback = {});
+
+/** The frame warped onto the field's grid: out(x) = frame(x + u(x)) (itk::WarpImageFilter, linear, 0 outside). */
+ImageType::Pointer WarpFrame(const ImageType * frame, const DisplacementFieldType * field);
+
+/** Every frame warped with its field: the motion-compensated sequence, on the fields' grid, same time stamps. */
+ImageSequence WarpSequence(const ImageSequence & sequence, const DisplacementFieldSequence & fields);
+
+/** Net displacement d(x) = ||u(x)|| (mm), on the field's grid. */
+ImageType::Pointer NetDisplacement(const DisplacementFieldType * field);
+
+/** Mean of ||u_i(x)|| over the region, for every field. */
+std::vector<double> MeanDisplacementPerFrame(const DisplacementFieldSequence & fields, const MetricRegion & region = {});
+
+/** ||u_i(p)|| at a physical point p (linear interpolation of the field), for every field. Throws
+ *  std::invalid_argument when p lies outside the fields' grid. */
+std::vector<double> PointDisplacementCurve(const DisplacementFieldSequence & fields, const itk::Point<double, 2> & point);
+
+/** The physical centre of a grid. */
+itk::Point<double, 2> GridCentre(const itk::ImageBase<2> * grid);
+
+/** Mean displacement before and after compensation, as in the paper's table. */
+struct MotionReduction
+{
+  double before = 0.0;           ///< mm, mean over the frames (the reference excluded) of the mean ||u_i||
+  double after = 0.0;            ///< mm, the same for the residual fields
+  double reductionPercent = 0.0; ///< 100 (1 - after / before); 0 when before is 0
+};
+
+/** Mean over the frames other than `referenceFrame` of per-frame values. */
+double MeanOverFrames(const std::vector<double> & perFrame, std::size_t referenceFrame);
+
+/** Everything CompensateRespiratoryMotion measures. */
+struct CompensationResult
+{
+  DisplacementFieldSequence fields;         ///< u_i, reference grid, mm
+  ImageSequence compensated;                ///< frame_i warped by u_i onto the reference
+  DisplacementFieldSequence residualFields; ///< compensated frames registered to the reference (if computed)
+  std::vector<double> meanDisplacementBefore; ///< per frame, mm
+  std::vector<double> meanDisplacementAfter;  ///< per frame, mm (empty without residual)
+  MotionReduction reduction;
+
+  double frameRate = 0.0;                   ///< Hz, of the analysis
+  std::vector<double> respiratorySignal;    ///< per frame (before compensation), mm
+  Spectrum spectrum;                        ///< of the respiratory signal (resampled uniformly if needed)
+  double respirationRate = 0.0;             ///< breaths/min, 0 when not measurable
+  double dominantFrequency = 0.0;           ///< Hz, 0 when not measurable
+  ImageType::Pointer dominantFrequencyMap;  ///< Hz per pixel, reference grid
+
+  itk::Point<double, 2> trackPoint;         ///< mm
+  std::vector<double> trackedBefore;        ///< ||u_i(p)||, mm
+  std::vector<double> trackedAfter;         ///< ||r_i(p)|| of the residual fields, mm (empty without residual)
+};
+
+/** The whole respiratory motion compensation of a 2D+t sequence: registration of every frame to the reference,
+ *  warping, residual registration, mean displacements before/after, respiratory signal and spectrum (rate in the
+ *  physiological band), per-pixel dominant frequency and the displacement of the tracked point. Needs at least two
+ *  frames on one grid and a positive frame rate; throws std::invalid_argument otherwise. */
+CompensationResult CompensateRespiratoryMotion(const ImageSequence & sequence, const CompensationParameters & parameters,
+                                               const CompensationProgressCallback & callback = {});
+
+} // namespace uraft
+
+#endif

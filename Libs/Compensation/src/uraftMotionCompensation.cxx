@@ -1,0 +1,395 @@
+#include "uraftMotionCompensation.h"
+
+#include "itkURAFTImageRegistrationFilter.h"
+#include "uraftImageIO.h"
+#include "uraftRegistrationMetrics.h"
+
+#include "itkImageRegionConstIterator.h"
+#include "itkImageRegionIterator.h"
+#include "itkLinearInterpolateImageFunction.h"
+#include "itkVectorLinearInterpolateImageFunction.h"
+#include "itkWarpImageFilter.h"
+
+#include <algorithm>
+#include <cmath>
+#include <sstream>
+#include <stdexcept>
+
+namespace uraft
+{
+
+std::string ToString(CompensationMethod method)
+{
+  switch (method)
+  {
+    case CompensationMethod::URAFT:
+      return "uraft";
+    case CompensationMethod::Demons:
+      return "demons";
+    case CompensationMethod::SymmetricDemons:
+      return "symmetricDemons";
+    case CompensationMethod::DiffeomorphicDemons:
+      return "diffeomorphicDemons";
+  }
+  throw std::invalid_argument("unknown compensation method");
+}
+
+CompensationMethod CompensationMethodFromString(std::string_view name)
+{
+  for (const auto method : { CompensationMethod::URAFT, CompensationMethod::Demons,
+                             CompensationMethod::SymmetricDemons, CompensationMethod::DiffeomorphicDemons })
+  {
+    if (name == ToString(method))
+    {
+      return method;
+    }
+  }
+  throw std::invalid_argument("unknown registration method \"" + std::string(name) +
+                              "\" (expected uraft, demons, symmetricDemons or diffeomorphicDemons)");
+}
+
+namespace
+{
+
+using URAFTFilterType = itk::URAFTImageRegistrationFilter<ImageType, ImageType, DisplacementFieldType>;
+
+DisplacementFieldType::Pointer ZeroField(const itk::ImageBase<2> * grid)
+{
+  auto field = DisplacementFieldType::New();
+  field->CopyInformation(grid);
+  field->SetRegions(grid->GetLargestPossibleRegion());
+  field->Allocate();
+  field->FillBuffer(VectorType(0.0f));
+  return field;
+}
+
+/** Registers frames to one reference with the selected method; keeps the network loaded between frames. */
+class FrameRegistration
+{
+public:
+  FrameRegistration(const ImageType * reference, const CompensationParameters & parameters)
+    : m_Reference(reference)
+    , m_Parameters(parameters)
+  {
+    if (parameters.method == CompensationMethod::URAFT)
+    {
+      m_Estimator = parameters.flowEstimator;
+      if (!m_Estimator)
+      {
+        // Loads the model once, through the filter, so that every frame's filter shares it.
+        auto loader = URAFTFilterType::New();
+        loader->SetModelFileName(parameters.modelFileName);
+        m_Estimator = loader->GetFlowEstimator();
+      }
+    }
+    else
+    {
+      m_Demons = parameters.demons;
+      m_Demons.variant = parameters.method == CompensationMethod::Demons            ? DemonsVariant::Thirion
+                         : parameters.method == CompensationMethod::SymmetricDemons ? DemonsVariant::SymmetricForces
+                                                                                    : DemonsVariant::Diffeomorphic;
+      if (parameters.iterations > 0)
+      {
+        m_Demons.iterations.assign(m_Demons.iterations.size(), parameters.iterations);
+      }
+    }
+  }
+
+  DisplacementFieldType::Pointer Register(const ImageType * frame, const DisplacementFieldType * initial) const
+  {
+    if (m_Parameters.method == CompensationMethod::URAFT)
+    {
+      auto filter = URAFTFilterType::New();
+      filter->SetFixedImage(m_Reference);
+      filter->SetMovingImage(frame);
+      if (initial)
+      {
+        filter->SetInitialDisplacementField(initial);
+      }
+      filter->SetFlowEstimator(m_Estimator);
+      filter->SetNumberOfIterations(m_Parameters.iterations);
+      filter->SetNumberOfThreads(m_Parameters.threads);
+      filter->Update();
+      DisplacementFieldType::Pointer field = filter->GetOutput();
+      field->DisconnectPipeline();
+      return field;
+    }
+    DemonsParameters demons = m_Demons;
+    demons.initialField = initial;
+    return RegisterWithDemons(m_Reference, frame, demons);
+  }
+
+private:
+  const ImageType * m_Reference;
+  const CompensationParameters & m_Parameters;
+  std::shared_ptr<FlowEstimator> m_Estimator;
+  DemonsParameters m_Demons;
+};
+
+void CheckSequence(const ImageSequence & sequence, std::size_t referenceFrame)
+{
+  if (sequence.frames.empty())
+  {
+    throw std::invalid_argument("the sequence has no frame");
+  }
+  for (const auto & frame : sequence.frames)
+  {
+    if (!frame)
+    {
+      throw std::invalid_argument("the sequence holds an empty frame");
+    }
+  }
+  if (referenceFrame >= sequence.frames.size())
+  {
+    throw std::invalid_argument("reference frame " + std::to_string(referenceFrame) + " is out of range (the sequence has " +
+                                std::to_string(sequence.frames.size()) + " frames, 0 to " +
+                                std::to_string(sequence.frames.size() - 1) + ")");
+  }
+}
+
+} // namespace
+
+DisplacementFieldSequence RegisterSequence(const ImageSequence & sequence, const CompensationParameters & parameters,
+                                           const std::function<void(std::size_t, std::size_t)> & callback)
+{
+  CheckSequence(sequence, parameters.referenceFrame);
+  const std::size_t n = sequence.frames.size();
+  const std::size_t ref = parameters.referenceFrame;
+  const ImageType * reference = sequence.frames[ref];
+  const FrameRegistration registration(reference, parameters);
+
+  DisplacementFieldSequence result;
+  result.fields.resize(n);
+  result.timestamps = sequence.timestamps;
+  result.fields[ref] = ZeroField(reference);
+
+  // Outward from the reference, so that each frame's neighbour towards the reference is already registered.
+  std::vector<std::size_t> order;
+  for (std::size_t i = ref + 1; i < n; ++i)
+  {
+    order.push_back(i);
+  }
+  for (std::size_t i = ref; i-- > 0;)
+  {
+    order.push_back(i);
+  }
+  std::size_t done = 0;
+  for (const std::size_t i : order)
+  {
+    const std::size_t neighbour = i > ref ? i - 1 : i + 1;
+    const DisplacementFieldType * initial =
+      parameters.warmStart && neighbour != ref ? result.fields[neighbour].GetPointer() : nullptr;
+    result.fields[i] = registration.Register(sequence.frames[i], initial);
+    if (callback)
+    {
+      callback(++done, order.size());
+    }
+  }
+  return result;
+}
+
+ImageType::Pointer WarpFrame(const ImageType * frame, const DisplacementFieldType * field)
+{
+  auto warp = itk::WarpImageFilter<ImageType, ImageType, DisplacementFieldType>::New();
+  warp->SetInput(frame);
+  warp->SetDisplacementField(field);
+  warp->SetOutputParametersFromImage(field);
+  warp->SetInterpolator(itk::LinearInterpolateImageFunction<ImageType, double>::New());
+  warp->SetEdgePaddingValue(0.0f);
+  warp->Update();
+  ImageType::Pointer output = warp->GetOutput();
+  output->DisconnectPipeline();
+  return output;
+}
+
+ImageSequence WarpSequence(const ImageSequence & sequence, const DisplacementFieldSequence & fields)
+{
+  if (sequence.frames.size() != fields.fields.size())
+  {
+    throw std::invalid_argument("WarpSequence needs one displacement field per frame");
+  }
+  ImageSequence result;
+  result.timestamps = sequence.timestamps;
+  result.frames.reserve(sequence.frames.size());
+  for (std::size_t i = 0; i < sequence.frames.size(); ++i)
+  {
+    result.frames.push_back(WarpFrame(sequence.frames[i], fields.fields[i]));
+  }
+  return result;
+}
+
+ImageType::Pointer NetDisplacement(const DisplacementFieldType * field)
+{
+  auto image = ImageType::New();
+  image->CopyInformation(field);
+  image->SetRegions(field->GetLargestPossibleRegion());
+  image->Allocate();
+  itk::ImageRegionConstIterator<DisplacementFieldType> in(field, field->GetLargestPossibleRegion());
+  itk::ImageRegionIterator<ImageType> out(image, image->GetLargestPossibleRegion());
+  for (; !in.IsAtEnd(); ++in, ++out)
+  {
+    out.Set(static_cast<float>(in.Get().GetNorm()));
+  }
+  return image;
+}
+
+std::vector<double> MeanDisplacementPerFrame(const DisplacementFieldSequence & fields, const MetricRegion & region)
+{
+  std::vector<double> means;
+  means.reserve(fields.fields.size());
+  for (const auto & field : fields.fields)
+  {
+    means.push_back(MeanDisplacementMagnitude(field, region));
+  }
+  return means;
+}
+
+itk::Point<double, 2> GridCentre(const itk::ImageBase<2> * grid)
+{
+  const auto region = grid->GetLargestPossibleRegion();
+  itk::ContinuousIndex<double, 2> centre;
+  for (unsigned int d = 0; d < 2; ++d)
+  {
+    centre[d] = static_cast<double>(region.GetIndex(d)) + 0.5 * static_cast<double>(region.GetSize(d) - 1);
+  }
+  itk::Point<double, 2> point;
+  grid->TransformContinuousIndexToPhysicalPoint(centre, point);
+  return point;
+}
+
+std::vector<double> PointDisplacementCurve(const DisplacementFieldSequence & fields, const itk::Point<double, 2> & point)
+{
+  std::vector<double> curve;
+  curve.reserve(fields.fields.size());
+  for (const auto & field : fields.fields)
+  {
+    auto interpolator = itk::VectorLinearInterpolateImageFunction<DisplacementFieldType, double>::New();
+    interpolator->SetInputImage(field);
+    if (!interpolator->IsInsideBuffer(point))
+    {
+      std::ostringstream message;
+      message << "the point (" << point[0] << ", " << point[1] << ") mm lies outside the image";
+      throw std::invalid_argument(message.str());
+    }
+    curve.push_back(interpolator->Evaluate(point).GetNorm());
+  }
+  return curve;
+}
+
+double MeanOverFrames(const std::vector<double> & perFrame, std::size_t referenceFrame)
+{
+  double sum = 0.0;
+  std::size_t count = 0;
+  for (std::size_t i = 0; i < perFrame.size(); ++i)
+  {
+    if (i != referenceFrame)
+    {
+      sum += perFrame[i];
+      ++count;
+    }
+  }
+  return count > 0 ? sum / static_cast<double>(count) : 0.0;
+}
+
+CompensationResult CompensateRespiratoryMotion(const ImageSequence & sequence, const CompensationParameters & settings,
+                                               const CompensationProgressCallback & callback)
+{
+  CheckSequence(sequence, settings.referenceFrame);
+  const std::size_t n = sequence.frames.size();
+  if (n < 2)
+  {
+    throw std::invalid_argument("motion compensation needs a sequence of at least 2 frames (this one has 1)");
+  }
+  if (sequence.timestamps.size() != n)
+  {
+    throw std::invalid_argument("the sequence needs one time stamp per frame");
+  }
+  CompensationParameters parameters = settings;
+  CompensationResult result;
+  result.frameRate = parameters.frameRate > 0.0 ? parameters.frameRate : sequence.FrameRate();
+  if (!(result.frameRate > 0.0) || !std::isfinite(result.frameRate))
+  {
+    throw std::invalid_argument("the frame rate must be positive (check the time stamps or give a frame rate)");
+  }
+  const ImageType * reference = sequence.frames[parameters.referenceFrame];
+  result.trackPoint = parameters.trackPoint ? *parameters.trackPoint : GridCentre(reference);
+  {
+    // Fail early for a tracked point outside the image, before any registration.
+    DisplacementFieldSequence probe;
+    probe.fields.push_back(ZeroField(reference));
+    PointDisplacementCurve(probe, result.trackPoint);
+  }
+  if (parameters.method == CompensationMethod::URAFT && !parameters.flowEstimator)
+  {
+    // One network for the registration and the residual registration.
+    auto loader = URAFTFilterType::New();
+    loader->SetModelFileName(parameters.modelFileName);
+    parameters.flowEstimator = loader->GetFlowEstimator();
+  }
+
+  const double registrationShare = parameters.computeResidual ? 0.48 : 0.9;
+  auto report = [&](CompensationProgress::Stage stage, std::size_t done, std::size_t total, double fraction) {
+    if (callback)
+    {
+      CompensationProgress progress;
+      progress.stage = stage;
+      progress.framesDone = done;
+      progress.framesTotal = total;
+      progress.fraction = std::clamp(fraction, 0.0, 1.0);
+      callback(progress);
+    }
+  };
+
+  report(CompensationProgress::Stage::Registration, 0, n - 1, 0.0);
+  result.fields = RegisterSequence(sequence, parameters, [&](std::size_t done, std::size_t total) {
+    report(CompensationProgress::Stage::Registration, done, total,
+           registrationShare * static_cast<double>(done) / static_cast<double>(total));
+  });
+  result.compensated = WarpSequence(sequence, result.fields);
+  result.meanDisplacementBefore = MeanDisplacementPerFrame(result.fields, parameters.region);
+  result.reduction.before = MeanOverFrames(result.meanDisplacementBefore, parameters.referenceFrame);
+  result.trackedBefore = PointDisplacementCurve(result.fields, result.trackPoint);
+
+  if (parameters.computeResidual)
+  {
+    CompensationParameters residual = parameters;
+    residual.warmStart = false; // the residual is small and not smooth in time: every frame starts from zero
+    report(CompensationProgress::Stage::Residual, 0, n - 1, registrationShare);
+    result.residualFields = RegisterSequence(result.compensated, residual, [&](std::size_t done, std::size_t total) {
+      report(CompensationProgress::Stage::Residual, done, total,
+             registrationShare * (1.0 + static_cast<double>(done) / static_cast<double>(total)));
+    });
+    result.meanDisplacementAfter = MeanDisplacementPerFrame(result.residualFields, parameters.region);
+    result.reduction.after = MeanOverFrames(result.meanDisplacementAfter, parameters.referenceFrame);
+    result.reduction.reductionPercent =
+      result.reduction.before > 0.0 ? 100.0 * (1.0 - result.reduction.after / result.reduction.before) : 0.0;
+    result.trackedAfter = PointDisplacementCurve(result.residualFields, result.trackPoint);
+  }
+
+  report(CompensationProgress::Stage::Analysis, 0, 1, 2.0 * registrationShare);
+  result.respiratorySignal = RespiratorySignal(result.fields, parameters.signalMethod, parameters.region);
+  std::vector<double> uniform = result.respiratorySignal;
+  bool irregular = false;
+  for (std::size_t i = 1; i < n; ++i)
+  {
+    irregular = irregular ||
+                std::abs((sequence.timestamps[i] - sequence.timestamps[i - 1]) * result.frameRate - 1.0) > 0.1;
+  }
+  if (irregular && parameters.frameRate <= 0.0)
+  {
+    uniform = ResampleUniformly(sequence.timestamps, result.respiratorySignal, result.frameRate);
+  }
+  result.spectrum = ComputeSpectrum(uniform, result.frameRate, parameters.spectrum);
+  result.respirationRate = result.spectrum.Rate();
+  result.dominantFrequency = result.spectrum.peakFound ? result.spectrum.peakFrequency : 0.0;
+  DisplacementFieldSequence analysed = result.fields;
+  if (parameters.frameRate > 0.0)
+  {
+    analysed.timestamps.clear(); // an explicit frame rate overrides the time stamps: samples are uniform
+  }
+  result.dominantFrequencyMap = DominantFrequencyMap(analysed, result.frameRate, parameters.spectrum);
+  report(CompensationProgress::Stage::Analysis, 1, 1, 1.0);
+  return result;
+}
+
+} // namespace uraft

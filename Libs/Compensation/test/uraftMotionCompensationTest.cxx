@@ -1,0 +1,289 @@
+#include "uraftMotionCompensation.h"
+
+#include "uraftImageIO.h"
+#include "uraftImageSimilarity.h"
+#include "uraftModelFile.h"
+#include "uraftRegistrationMetrics.h"
+#include "uraftRespiratorySimulation.h"
+
+#include "itkMacro.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
+#include <iostream>
+#include <string>
+
+namespace
+{
+
+using namespace uraft;
+
+/** A small breathing sequence: 96 x 96 pixels of 0.3 mm, 8 frames per second, a non-integer rate, out-of-plane
+ *  decorrelation growing with the depth of breath, frame 0 at end-exhalation. */
+RespiratorySimulationParameters Breathing(Tissue tissue, unsigned frames = 120)
+{
+  RespiratorySimulationParameters p;
+  p.width = 96;
+  p.height = 96;
+  p.spacing = 0.3;
+  p.origin[0] = -14.4;
+  p.origin[1] = 2.0;
+  p.tissue = tissue;
+  p.numberOfFrames = frames;
+  p.frameRate = 8.0;
+  p.respirationRate = 13.7;
+  p.amplitude = 1.8;
+  p.cycleVariability = 0.05;
+  p.outOfPlane = 0.15;
+  p.startPhase = 0.0;
+  p.seed = tissue == Tissue::Lung ? 11 : 23;
+  return p;
+}
+
+MetricRegion Inner()
+{
+  MetricRegion region;
+  region.borderMargin = 8;
+  return region;
+}
+
+/** Mean over the frames but the first of the mean ||u_est - u_true|| and of the mean ||u_true||. */
+std::pair<double, double> ResidualAgainstTruth(const DisplacementFieldSequence & estimated,
+                                               const DisplacementFieldSequence & truth)
+{
+  double residual = 0.0;
+  double motion = 0.0;
+  for (std::size_t i = 1; i < truth.fields.size(); ++i)
+  {
+    residual += ResidualMotion(truth.fields[i], estimated.fields[i], Inner());
+    motion += MeanDisplacementMagnitude(truth.fields[i], Inner());
+  }
+  const double frames = static_cast<double>(truth.fields.size() - 1);
+  return { residual / frames, motion / frames };
+}
+
+/** Mean NCC of frames 1.. with frame `reference`. */
+double MeanNCC(const ImageSequence & sequence, const ImageType * reference)
+{
+  double sum = 0.0;
+  for (std::size_t i = 1; i < sequence.frames.size(); ++i)
+  {
+    sum += NormalizedCrossCorrelation(reference, sequence.frames[i], Inner());
+  }
+  return sum / static_cast<double>(sequence.frames.size() - 1);
+}
+
+/** Empty when a model exists, else why not. */
+std::string MissingModel()
+{
+  try
+  {
+    const auto path = DefaultModelPath();
+    if (!std::filesystem::is_regular_file(path))
+    {
+      return "model file " + path.string() + " does not exist";
+    }
+    return {};
+  }
+  catch (const std::exception & error)
+  {
+    return error.what();
+  }
+}
+
+void CheckAccuracy(Tissue tissue, CompensationMethod method)
+{
+  const RespiratorySimulation simulation = SimulateRespiratoryUltrasound(Breathing(tissue));
+  CompensationParameters parameters;
+  parameters.method = method;
+  parameters.region = Inner();
+  const CompensationResult result = CompensateRespiratoryMotion(simulation.sequence, parameters);
+
+  const auto [residual, motion] = ResidualAgainstTruth(result.fields, simulation.groundTruth);
+  const double ncc = MeanNCC(simulation.sequence, simulation.sequence.frames[0]);
+  const double nccCompensated = MeanNCC(result.compensated, simulation.sequence.frames[0]);
+  std::cout << ToString(tissue) << " / " << ToString(method) << ": true motion " << motion << " mm, residual against truth "
+            << residual << " mm (" << 100.0 * (1.0 - residual / motion) << " % less); mean displacement before "
+            << result.reduction.before << " mm, after " << result.reduction.after << " mm ("
+            << result.reduction.reductionPercent << " %); NCC " << ncc << " -> " << nccCompensated << "; rate "
+            << result.respirationRate << " vs true " << simulation.respirationRate << " breaths/min" << std::endl;
+
+  EXPECT_LT(residual, 0.4 * motion);
+  EXPECT_NEAR(result.respirationRate, simulation.respirationRate, 0.5);
+  EXPECT_NEAR(result.dominantFrequency * 60.0, result.respirationRate, 1e-9);
+  EXPECT_GT(nccCompensated, ncc);
+  // The registration finds about as much motion as there is, and the residual registration much less.
+  EXPECT_NEAR(result.reduction.before, motion, 0.35 * motion);
+  EXPECT_GT(result.reduction.reductionPercent, 50.0);
+}
+
+TEST(MotionCompensation, MethodNames)
+{
+  for (const auto method : { CompensationMethod::URAFT, CompensationMethod::Demons, CompensationMethod::SymmetricDemons,
+                             CompensationMethod::DiffeomorphicDemons })
+  {
+    EXPECT_EQ(CompensationMethodFromString(ToString(method)), method);
+  }
+  EXPECT_THROW(CompensationMethodFromString("bspline"), std::invalid_argument);
+}
+
+TEST(MotionCompensation, DiffeomorphicDemonsLungCutsResidualMotionAndFindsTheRate)
+{
+  CheckAccuracy(Tissue::Lung, CompensationMethod::DiffeomorphicDemons);
+}
+
+TEST(MotionCompensation, DiffeomorphicDemonsLiverCutsResidualMotionAndFindsTheRate)
+{
+  CheckAccuracy(Tissue::Liver, CompensationMethod::DiffeomorphicDemons);
+}
+
+TEST(MotionCompensation, URAFTLungCutsResidualMotionAndFindsTheRate)
+{
+  if (const std::string missing = MissingModel(); !missing.empty())
+  {
+    GTEST_SKIP() << "no U-RAFT model: " << missing;
+  }
+  CheckAccuracy(Tissue::Lung, CompensationMethod::URAFT);
+}
+
+TEST(MotionCompensation, URAFTLiverCutsResidualMotionAndFindsTheRate)
+{
+  if (const std::string missing = MissingModel(); !missing.empty())
+  {
+    GTEST_SKIP() << "no U-RAFT model: " << missing;
+  }
+  CheckAccuracy(Tissue::Liver, CompensationMethod::URAFT);
+}
+
+TEST(MotionCompensation, URAFTLeavesLessResidualMotionThanDemons)
+{
+  if (const std::string missing = MissingModel(); !missing.empty())
+  {
+    GTEST_SKIP() << "no U-RAFT model: " << missing;
+  }
+  const RespiratorySimulation simulation = SimulateRespiratoryUltrasound(Breathing(Tissue::Lung, 60));
+  CompensationParameters parameters;
+  parameters.computeResidual = false;
+  parameters.method = CompensationMethod::URAFT;
+  const auto uraft = ResidualAgainstTruth(RegisterSequence(simulation.sequence, parameters), simulation.groundTruth);
+  parameters.method = CompensationMethod::DiffeomorphicDemons;
+  const auto demons = ResidualAgainstTruth(RegisterSequence(simulation.sequence, parameters), simulation.groundTruth);
+  std::cout << "residual against truth: uraft " << uraft.first << " mm, diffeomorphic demons " << demons.first
+            << " mm (true motion " << uraft.second << " mm)" << std::endl;
+  EXPECT_LT(uraft.first, demons.first);
+}
+
+TEST(MotionCompensation, URAFTWithoutAModelFailsClearly)
+{
+  if (MissingModel().empty())
+  {
+    GTEST_SKIP() << "a U-RAFT model exists";
+  }
+  const RespiratorySimulation simulation = SimulateRespiratoryUltrasound(Breathing(Tissue::Liver, 4));
+  CompensationParameters parameters;
+  parameters.method = CompensationMethod::URAFT;
+  parameters.modelFileName = "/nonexistent/uraft-small.pt";
+  try
+  {
+    CompensateRespiratoryMotion(simulation.sequence, parameters);
+    FAIL() << "expected an exception";
+  }
+  catch (const itk::ExceptionObject & error)
+  {
+    EXPECT_NE(std::string(error.GetDescription()).find("uraft-small.pt"), std::string::npos) << error.GetDescription();
+  }
+}
+
+TEST(MotionCompensation, OtherReferenceFrameWarmStartAndProgress)
+{
+  const RespiratorySimulation simulation = SimulateRespiratoryUltrasound(Breathing(Tissue::Liver, 24));
+  CompensationParameters parameters;
+  parameters.method = CompensationMethod::DiffeomorphicDemons;
+  parameters.referenceFrame = 12;
+  parameters.region = Inner();
+  std::vector<CompensationProgress> progress;
+  const CompensationResult result = CompensateRespiratoryMotion(
+    simulation.sequence, parameters, [&](const CompensationProgress & p) { progress.push_back(p); });
+
+  ASSERT_EQ(result.fields.fields.size(), 24u);
+  EXPECT_EQ(MeanDisplacementMagnitude(result.fields.fields[12]), 0.0);
+  EXPECT_EQ(result.meanDisplacementBefore[12], 0.0);
+  EXPECT_TRUE(SameGrid(result.fields.fields[3], simulation.sequence.frames[12]));
+  EXPECT_EQ(result.compensated.timestamps, simulation.sequence.timestamps);
+  EXPECT_TRUE(SameGrid(result.compensated.frames[5], simulation.sequence.frames[12]));
+  const ImageType * reference = simulation.sequence.frames[12];
+  EXPECT_GT(MeanNCC(result.compensated, reference), MeanNCC(simulation.sequence, reference));
+  EXPECT_LT(result.reduction.after, result.reduction.before);
+
+  EXPECT_EQ(result.trackedBefore.size(), 24u);
+  EXPECT_EQ(result.trackedBefore[12], 0.0);
+  EXPECT_EQ(result.trackedAfter.size(), 24u);
+
+  // Progress: every frame of both stages, increasing, ending at 1.
+  std::size_t registration = 0;
+  std::size_t residual = 0;
+  for (std::size_t i = 0; i < progress.size(); ++i)
+  {
+    if (i > 0)
+    {
+      EXPECT_GE(progress[i].fraction, progress[i - 1].fraction);
+    }
+    registration += progress[i].stage == CompensationProgress::Stage::Registration && progress[i].framesDone > 0;
+    residual += progress[i].stage == CompensationProgress::Stage::Residual && progress[i].framesDone > 0;
+  }
+  EXPECT_EQ(registration, 23u);
+  EXPECT_EQ(residual, 23u);
+  ASSERT_FALSE(progress.empty());
+  EXPECT_DOUBLE_EQ(progress.back().fraction, 1.0);
+}
+
+TEST(MotionCompensation, TrackedPointCurveAndNetDisplacement)
+{
+  const RespiratorySimulation simulation = SimulateRespiratoryUltrasound(Breathing(Tissue::Lung, 6));
+  const auto & truth = simulation.groundTruth;
+  itk::Point<double, 2> point;
+  point[0] = -14.4 + 0.3 * 40;
+  point[1] = 2.0 + 0.3 * 70;
+  const auto curve = PointDisplacementCurve(truth, point);
+  ASSERT_EQ(curve.size(), 6u);
+  for (std::size_t i = 0; i < curve.size(); ++i)
+  {
+    EXPECT_NEAR(curve[i], truth.fields[i]->GetPixel({ { 40, 70 } }).GetNorm(), 1e-5);
+    EXPECT_NEAR(NetDisplacement(truth.fields[i])->GetPixel({ { 40, 70 } }), curve[i], 1e-5);
+  }
+  const auto centre = GridCentre(truth.fields[0]);
+  EXPECT_NEAR(centre[0], -14.4 + 0.3 * 47.5, 1e-9);
+  EXPECT_NEAR(centre[1], 2.0 + 0.3 * 47.5, 1e-9);
+  point[0] = 100.0;
+  EXPECT_THROW(PointDisplacementCurve(truth, point), std::invalid_argument);
+}
+
+TEST(MotionCompensation, BadInputsFailBeforeAnyWork)
+{
+  const RespiratorySimulation simulation = SimulateRespiratoryUltrasound(Breathing(Tissue::Liver, 3));
+  CompensationParameters parameters;
+  parameters.method = CompensationMethod::Demons;
+
+  ImageSequence single;
+  single.frames = { simulation.sequence.frames[0] };
+  single.timestamps = { 0.0 };
+  EXPECT_THROW(CompensateRespiratoryMotion(single, parameters), std::invalid_argument);
+  EXPECT_THROW(CompensateRespiratoryMotion(ImageSequence{}, parameters), std::invalid_argument);
+
+  parameters.referenceFrame = 3;
+  EXPECT_THROW(CompensateRespiratoryMotion(simulation.sequence, parameters), std::invalid_argument);
+  EXPECT_THROW(RegisterSequence(simulation.sequence, parameters), std::invalid_argument);
+  parameters.referenceFrame = 0;
+
+  ImageSequence frozen = simulation.sequence;
+  frozen.timestamps.assign(3, 1.0);
+  EXPECT_THROW(CompensateRespiratoryMotion(frozen, parameters), std::invalid_argument);
+
+  parameters.trackPoint = itk::Point<double, 2>();
+  (*parameters.trackPoint)[0] = -100.0;
+  EXPECT_THROW(CompensateRespiratoryMotion(simulation.sequence, parameters), std::invalid_argument);
+}
+
+} // namespace

@@ -1,0 +1,422 @@
+#include "vtkURAFTTemporalFFTFilter.h"
+
+#include "uraftRespiratorySpectrum.h"
+#include "uraftVTKImageConversion.h"
+
+#include <vtkDataArray.h>
+#include <vtkDoubleArray.h>
+#include <vtkFieldData.h>
+#include <vtkFloatArray.h>
+#include <vtkImageData.h>
+#include <vtkInformation.h>
+#include <vtkInformationVector.h>
+#include <vtkNew.h>
+#include <vtkObjectFactory.h>
+#include <vtkPointData.h>
+#include <vtkStreamingDemandDrivenPipeline.h>
+#include <vtkTable.h>
+#include <vtkTableFFT.h>
+
+#include <algorithm>
+#include <cctype>
+#include <cmath>
+#include <exception>
+#include <numeric>
+
+vtkStandardNewMacro(vtkURAFTTemporalFFTFilter);
+
+namespace
+{
+
+bool IsTimeColumn(const char * name)
+{
+  if (!name)
+  {
+    return false;
+  }
+  std::string lower(name);
+  std::transform(lower.begin(), lower.end(), lower.begin(), [](unsigned char c) { return std::tolower(c); });
+  return lower == "time";
+}
+
+/** Median interval of increasing times, as a rate; 0 if it cannot be measured. */
+double RateFromTimes(const std::vector<double> & times)
+{
+  if (times.size() < 2)
+  {
+    return 0.0;
+  }
+  std::vector<double> intervals;
+  for (std::size_t i = 1; i < times.size(); ++i)
+  {
+    intervals.push_back(times[i] - times[i - 1]);
+  }
+  std::nth_element(intervals.begin(), intervals.begin() + static_cast<std::ptrdiff_t>(intervals.size() / 2),
+                   intervals.end());
+  const double median = intervals[intervals.size() / 2];
+  return median > 0.0 ? 1.0 / median : 0.0;
+}
+
+void AddValue(vtkFieldData * data, const char * name, double value)
+{
+  vtkNew<vtkDoubleArray> array;
+  array->SetName(name);
+  array->SetNumberOfValues(1);
+  array->SetValue(0, value);
+  data->AddArray(array);
+}
+
+/** A copy of a 1-component image with its values as the x component of 2-component vectors. */
+vtkSmartPointer<vtkImageData> ScalarsAsVectors(vtkImageData * image, vtkDataArray * scalars)
+{
+  auto copy = vtkSmartPointer<vtkImageData>::New();
+  copy->CopyStructure(image);
+  copy->GetFieldData()->ShallowCopy(image->GetFieldData());
+  vtkNew<vtkFloatArray> vectors;
+  vectors->SetNumberOfComponents(2);
+  vectors->SetNumberOfTuples(scalars->GetNumberOfTuples());
+  for (vtkIdType i = 0; i < scalars->GetNumberOfTuples(); ++i)
+  {
+    vectors->SetTuple2(i, scalars->GetComponent(i, 0), 0.0);
+  }
+  copy->GetPointData()->SetVectors(vectors);
+  return copy;
+}
+
+} // namespace
+
+vtkURAFTTemporalFFTFilter::vtkURAFTTemporalFFTFilter()
+{
+  this->SetNumberOfInputPorts(1);
+  this->SetNumberOfOutputPorts(2);
+}
+
+void vtkURAFTTemporalFFTFilter::SetSignalColumn(const std::string & name)
+{
+  if (name != this->SignalColumn)
+  {
+    this->SignalColumn = name;
+    this->Modified();
+  }
+}
+
+vtkImageData * vtkURAFTTemporalFFTFilter::GetDominantFrequencyOutput()
+{
+  return vtkImageData::SafeDownCast(this->GetOutputDataObject(0));
+}
+
+vtkTable * vtkURAFTTemporalFFTFilter::GetSpectrumOutput()
+{
+  return vtkTable::SafeDownCast(this->GetOutputDataObject(1));
+}
+
+int vtkURAFTTemporalFFTFilter::FillInputPortInformation(int, vtkInformation * info)
+{
+  info->Remove(vtkAlgorithm::INPUT_REQUIRED_DATA_TYPE());
+  info->Append(vtkAlgorithm::INPUT_REQUIRED_DATA_TYPE(), "vtkImageData");
+  info->Append(vtkAlgorithm::INPUT_REQUIRED_DATA_TYPE(), "vtkTable");
+  return 1;
+}
+
+int vtkURAFTTemporalFFTFilter::FillOutputPortInformation(int port, vtkInformation * info)
+{
+  info->Set(vtkDataObject::DATA_TYPE_NAME(), port == 0 ? "vtkImageData" : "vtkTable");
+  return 1;
+}
+
+int vtkURAFTTemporalFFTFilter::RequestInformation(vtkInformation *, vtkInformationVector ** inputVector,
+                                                  vtkInformationVector * outputVector)
+{
+  vtkInformation * inInfo = inputVector[0]->GetInformationObject(0);
+  vtkInformation * outInfo = outputVector->GetInformationObject(0);
+  int extent[6] = { 0, -1, 0, -1, 0, -1 };
+  double spacing[3] = { 1.0, 1.0, 1.0 };
+  double origin[3] = { 0.0, 0.0, 0.0 };
+  double direction[9] = { 1.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 1.0 };
+  const bool image = inInfo && vtkImageData::SafeDownCast(inInfo->Get(vtkDataObject::DATA_OBJECT())) &&
+                     inInfo->Has(vtkStreamingDemandDrivenPipeline::WHOLE_EXTENT());
+  if (image && this->ComputeDominantFrequencyMap)
+  {
+    int inExtent[6];
+    inInfo->Get(vtkStreamingDemandDrivenPipeline::WHOLE_EXTENT(), inExtent);
+    std::copy(inExtent, inExtent + 4, extent);
+    extent[4] = extent[5] = 0;
+    double inSpacing[3] = { 1.0, 1.0, 1.0 };
+    double inOrigin[3] = { 0.0, 0.0, 0.0 };
+    double inDirection[9] = { 1.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 1.0 };
+    if (inInfo->Has(vtkDataObject::SPACING()))
+    {
+      inInfo->Get(vtkDataObject::SPACING(), inSpacing);
+    }
+    if (inInfo->Has(vtkDataObject::ORIGIN()))
+    {
+      inInfo->Get(vtkDataObject::ORIGIN(), inOrigin);
+    }
+    if (inInfo->Has(vtkDataObject::DIRECTION()))
+    {
+      inInfo->Get(vtkDataObject::DIRECTION(), inDirection);
+    }
+    spacing[0] = inSpacing[0];
+    spacing[1] = inSpacing[1];
+    origin[0] = inOrigin[0];
+    origin[1] = inOrigin[1];
+    direction[0] = inDirection[0];
+    direction[1] = inDirection[1];
+    direction[3] = inDirection[3];
+    direction[4] = inDirection[4];
+  }
+  outInfo->Set(vtkStreamingDemandDrivenPipeline::WHOLE_EXTENT(), extent, 6);
+  outInfo->Set(vtkDataObject::SPACING(), spacing, 3);
+  outInfo->Set(vtkDataObject::ORIGIN(), origin, 3);
+  outInfo->Set(vtkDataObject::DIRECTION(), direction, 9);
+  vtkDataObject::SetPointDataActiveScalarInfo(outInfo, VTK_FLOAT, 1);
+  return 1;
+}
+
+int vtkURAFTTemporalFFTFilter::RequestUpdateExtent(vtkInformation *, vtkInformationVector ** inputVector,
+                                                   vtkInformationVector *)
+{
+  // Every frame and every pixel: the spectrum needs the whole sequence.
+  vtkInformation * inInfo = inputVector[0]->GetInformationObject(0);
+  if (inInfo && inInfo->Has(vtkStreamingDemandDrivenPipeline::WHOLE_EXTENT()))
+  {
+    int extent[6];
+    inInfo->Get(vtkStreamingDemandDrivenPipeline::WHOLE_EXTENT(), extent);
+    inInfo->Set(vtkStreamingDemandDrivenPipeline::UPDATE_EXTENT(), extent, 6);
+  }
+  return 1;
+}
+
+int vtkURAFTTemporalFFTFilter::RequestData(vtkInformation *, vtkInformationVector ** inputVector,
+                                           vtkInformationVector * outputVector)
+{
+  vtkDataObject * input = vtkDataObject::GetData(inputVector[0]);
+  vtkImageData * mapOutput = vtkImageData::GetData(outputVector, 0);
+  vtkTable * spectrumOutput = vtkTable::GetData(outputVector, 1);
+  if (!input || !mapOutput || !spectrumOutput)
+  {
+    vtkErrorMacro("missing input or output");
+    return 0;
+  }
+  this->RespirationRate = 0.0;
+  this->DominantFrequency = 0.0;
+  mapOutput->Initialize();
+  spectrumOutput->Initialize();
+
+  uraft::SpectrumParameters parameters;
+  parameters.minimumRate = this->MinimumRate;
+  parameters.maximumRate = this->MaximumRate;
+  parameters.zeroPaddingFactor = static_cast<unsigned int>(this->ZeroPaddingFactor);
+
+  try
+  {
+    std::vector<double> signal;
+    double rate = this->FrameRate;
+    uraft::DisplacementFieldSequence fields;
+    if (auto * image = vtkImageData::SafeDownCast(input))
+    {
+      vtkDataArray * data = image->GetPointData()->GetVectors();
+      if (!data)
+      {
+        data = image->GetPointData()->GetScalars();
+      }
+      if (!data && image->GetPointData()->GetNumberOfArrays() > 0)
+      {
+        data = image->GetPointData()->GetArray(0);
+      }
+      if (!data)
+      {
+        vtkErrorMacro("the input image has no point data");
+        return 0;
+      }
+      fields = uraft::ToITKDisplacementFieldSequence(
+        data->GetNumberOfComponents() == 1 ? ScalarsAsVectors(image, data).GetPointer() : image);
+      if (!(rate > 0.0))
+      {
+        rate = RateFromTimes(fields.timestamps);
+      }
+      else
+      {
+        fields.timestamps.clear(); // an explicit frame rate: the samples are uniform
+      }
+      if (!(rate > 0.0))
+      {
+        vtkErrorMacro("cannot determine the frame rate (set FrameRate, a positive z spacing or Timestamps)");
+        return 0;
+      }
+      signal = uraft::RespiratorySignal(fields, this->SignalMethod == MeanAxial
+                                                  ? uraft::RespiratorySignalMethod::MeanAxial
+                                                  : uraft::RespiratorySignalMethod::PrincipalComponent);
+      if (!fields.timestamps.empty() && signal.size() > 1)
+      {
+        bool irregular = false;
+        for (std::size_t i = 1; i < signal.size(); ++i)
+        {
+          irregular = irregular || std::abs((fields.timestamps[i] - fields.timestamps[i - 1]) * rate - 1.0) > 0.1;
+        }
+        if (irregular)
+        {
+          signal = uraft::ResampleUniformly(fields.timestamps, signal, rate);
+        }
+      }
+    }
+    else if (auto * table = vtkTable::SafeDownCast(input))
+    {
+      vtkDataArray * time = nullptr;
+      vtkDataArray * column = nullptr;
+      for (vtkIdType c = 0; c < table->GetNumberOfColumns(); ++c)
+      {
+        auto * array = vtkDataArray::SafeDownCast(table->GetColumn(c));
+        if (!array || array->GetNumberOfComponents() != 1)
+        {
+          continue;
+        }
+        if (IsTimeColumn(array->GetName()))
+        {
+          time = array;
+        }
+        else if (!column && (this->SignalColumn.empty() ||
+                             (array->GetName() && this->SignalColumn == array->GetName())))
+        {
+          column = array;
+        }
+      }
+      if (!column)
+      {
+        vtkErrorMacro("the table has no signal column" << (this->SignalColumn.empty() ? "" : " named ")
+                                                       << this->SignalColumn);
+        return 0;
+      }
+      if (!(rate > 0.0) && time && time->GetNumberOfTuples() > 1)
+      {
+        std::vector<double> times;
+        for (vtkIdType i = 0; i < time->GetNumberOfTuples(); ++i)
+        {
+          times.push_back(time->GetComponent(i, 0));
+        }
+        rate = RateFromTimes(times);
+      }
+      if (!(rate > 0.0))
+      {
+        vtkErrorMacro("cannot determine the sample rate (set FrameRate or give a \"time\" column)");
+        return 0;
+      }
+      for (vtkIdType i = 0; i < column->GetNumberOfTuples(); ++i)
+      {
+        signal.push_back(column->GetComponent(i, 0));
+      }
+    }
+    else
+    {
+      vtkErrorMacro("the input must be a vtkImageData or a vtkTable");
+      return 0;
+    }
+
+    // The spectrum through vtkTableFFT, of the prepared (detrended, windowed, zero-padded) signal.
+    const auto [low, high] = uraft::RespiratoryBand(rate, parameters);
+    uraft::Spectrum spectrum;
+    spectrum.sampleRate = rate;
+    if (signal.size() >= 4)
+    {
+      const std::vector<double> prepared = uraft::PrepareSignal(signal, parameters);
+      vtkNew<vtkDoubleArray> timeColumn;
+      timeColumn->SetName("time");
+      vtkNew<vtkDoubleArray> signalColumn;
+      signalColumn->SetName("signal");
+      timeColumn->SetNumberOfValues(static_cast<vtkIdType>(prepared.size()));
+      signalColumn->SetNumberOfValues(static_cast<vtkIdType>(prepared.size()));
+      for (std::size_t i = 0; i < prepared.size(); ++i)
+      {
+        timeColumn->SetValue(static_cast<vtkIdType>(i), static_cast<double>(i) / rate);
+        signalColumn->SetValue(static_cast<vtkIdType>(i), prepared[i]);
+      }
+      vtkNew<vtkTable> series;
+      series->AddColumn(timeColumn);
+      series->AddColumn(signalColumn);
+      vtkNew<vtkTableFFT> fft;
+      fft->SetInputData(series);
+      fft->OptimizeForRealInputOn();
+      fft->CreateFrequencyColumnOn();
+      fft->NormalizeOff();
+      fft->AverageFftOff();
+      fft->SetWindowingFunction(vtkTableFFT::RECTANGULAR); // the Hann window is already applied
+      fft->Update();
+      vtkTable * transformed = fft->GetOutput();
+      vtkDataArray * coefficients = vtkDataArray::SafeDownCast(transformed->GetColumnByName("FFT_signal"));
+      if (!coefficients)
+      {
+        vtkErrorMacro("vtkTableFFT gave no FFT_signal column");
+        return 0;
+      }
+      vtkDataArray * frequencies = vtkDataArray::SafeDownCast(transformed->GetColumnByName("Frequency"));
+      const std::vector<double> window = uraft::HannWindow(signal.size());
+      const double windowSum = std::accumulate(window.begin(), window.end(), 0.0);
+      const vtkIdType bins = std::min<vtkIdType>(coefficients->GetNumberOfTuples(),
+                                                 static_cast<vtkIdType>(prepared.size() / 2 + 1));
+      for (vtkIdType k = 0; k < bins; ++k)
+      {
+        const double magnitude = coefficients->GetNumberOfComponents() >= 2
+                                   ? std::hypot(coefficients->GetComponent(k, 0), coefficients->GetComponent(k, 1))
+                                   : std::abs(coefficients->GetComponent(k, 0));
+        spectrum.amplitude.push_back((k == 0 ? 1.0 : 2.0) * magnitude / windowSum);
+        spectrum.frequency.push_back(frequencies && frequencies->GetNumberOfTuples() > k
+                                       ? frequencies->GetComponent(k, 0)
+                                       : static_cast<double>(k) * rate / static_cast<double>(prepared.size()));
+      }
+    }
+    uraft::FindSpectralPeak(spectrum, low, high);
+    this->RespirationRate = spectrum.Rate();
+    this->DominantFrequency = spectrum.peakFound ? spectrum.peakFrequency : 0.0;
+
+    vtkNew<vtkDoubleArray> frequency;
+    frequency->SetName("Frequency");
+    vtkNew<vtkDoubleArray> breaths;
+    breaths->SetName("Rate");
+    vtkNew<vtkDoubleArray> amplitude;
+    amplitude->SetName("Amplitude");
+    for (std::size_t k = 0; k < spectrum.frequency.size(); ++k)
+    {
+      frequency->InsertNextValue(spectrum.frequency[k]);
+      breaths->InsertNextValue(60.0 * spectrum.frequency[k]);
+      amplitude->InsertNextValue(spectrum.amplitude[k]);
+    }
+    spectrumOutput->AddColumn(frequency);
+    spectrumOutput->AddColumn(breaths);
+    spectrumOutput->AddColumn(amplitude);
+
+    if (this->ComputeDominantFrequencyMap && !fields.fields.empty())
+    {
+      const auto map = uraft::DominantFrequencyMap(fields, rate, parameters);
+      vtkSmartPointer<vtkImageData> converted = uraft::ToVTKImage(map.GetPointer());
+      converted->GetPointData()->GetScalars()->SetName("DominantFrequency");
+      mapOutput->ShallowCopy(converted);
+    }
+
+    for (vtkFieldData * data : { spectrumOutput->GetFieldData(), mapOutput->GetFieldData() })
+    {
+      AddValue(data, "RespirationRate", this->RespirationRate);
+      AddValue(data, "DominantFrequency", this->DominantFrequency);
+      AddValue(data, "PeakAmplitude", spectrum.peakFound ? spectrum.peakAmplitude : 0.0);
+    }
+  }
+  catch (const std::exception & error)
+  {
+    vtkErrorMacro(<< error.what());
+    return 0;
+  }
+  return 1;
+}
+
+void vtkURAFTTemporalFFTFilter::PrintSelf(ostream & os, vtkIndent indent)
+{
+  this->Superclass::PrintSelf(os, indent);
+  os << indent << "FrameRate: " << this->FrameRate << "\n";
+  os << indent << "MinimumRate: " << this->MinimumRate << "\n";
+  os << indent << "MaximumRate: " << this->MaximumRate << "\n";
+  os << indent << "ZeroPaddingFactor: " << this->ZeroPaddingFactor << "\n";
+  os << indent << "SignalMethod: " << (this->SignalMethod == MeanAxial ? "MeanAxial" : "PrincipalComponent") << "\n";
+  os << indent << "ComputeDominantFrequencyMap: " << this->ComputeDominantFrequencyMap << "\n";
+  os << indent << "SignalColumn: " << (this->SignalColumn.empty() ? "(first)" : this->SignalColumn) << "\n";
+  os << indent << "RespirationRate: " << this->RespirationRate << "\n";
+  os << indent << "DominantFrequency: " << this->DominantFrequency << "\n";
+}
