@@ -6,15 +6,14 @@ foreach(model IN LISTS uraft_shipped_models)
 endforeach()
 install(FILES ${uraft_shipped_models} DESTINATION ${CMAKE_INSTALL_DATADIR}/URAFT/Models)
 
-# The main job: simulate a breathing lung sequence and register its frames to frame 0.
-set(main_dir "${PROJECT_BINARY_DIR}/MainJob")
-if(NOT TARGET SimulateRespiratoryUltrasound OR NOT TARGET URAFTRegistration)
+# The main job (README command 1): simulate a breathing lung sequence and compensate its motion.
+if(NOT TARGET SimulateRespiratoryUltrasound OR NOT TARGET RespiratoryMotionCompensation)
   return()
 endif()
+set(main_dir "${PROJECT_BINARY_DIR}/MainJob")
 add_custom_target(RunMainJob
-  COMMAND ${CMAKE_COMMAND} -E make_directory "${main_dir}"
   COMMAND "${CMAKE_COMMAND}" -DBIN=$<TARGET_FILE_DIR:SimulateRespiratoryUltrasound> -DOUT=${main_dir}
           -P "${CMAKE_CURRENT_SOURCE_DIR}/Scripts/RunMainJob.cmake"
   USES_TERMINAL
   COMMENT "Running the main job into ${main_dir}")
-add_dependencies(RunMainJob SimulateRespiratoryUltrasound URAFTRegistration)
+add_dependencies(RunMainJob SimulateRespiratoryUltrasound RespiratoryMotionCompensation)

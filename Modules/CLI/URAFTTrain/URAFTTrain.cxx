@@ -1,6 +1,7 @@
 // Unsupervised training of a U-RAFT network on recorded and simulated ultrasound.
 
 #include "URAFTTrainXMLDescription.h"
+#include "URAFTTrainingPlot.h"
 
 #include "uraftCommandLine.h"
 #include "uraftFlowEstimator.h"
@@ -55,6 +56,10 @@ main(int argc, char * argv[])
       throw cli::UsageError("--cropSize must be a multiple of 8");
     }
     const auto outputModel = a.GetString("outputModel");
+    if (a.HasValue("trainingPlot") && !a.HasValue("log"))
+    {
+      throw cli::UsageError("--trainingPlot needs --log");
+    }
     SetNumberOfThreads(a.GetInt("threads"));
 
     const auto sequencePaths = a.HasValue("trainingSequences") ? a.GetStringVector("trainingSequences")
@@ -84,13 +89,27 @@ main(int argc, char * argv[])
     }
 
     Model model;
-    model.metadata.variant = ParseRAFTVariant(a.GetString("variant"));
+    torch::manual_seed(static_cast<uint64_t>(a.GetInt("seed")));
+    if (a.HasValue("initialModel"))
+    {
+      model = LoadModel(a.GetString("initialModel"));
+      model.network->train();
+    }
+    else
+    {
+      model.metadata.variant = ParseRAFTVariant(a.GetString("variant"));
+      model.network = RAFT(RAFTConfiguration::For(model.metadata.variant));
+    }
     model.metadata.iterations = a.GetInt("modelIterations");
-    model.metadata.trainingData = Describe(a, sequencePaths, simulatedShare);
+    std::string history;
+    if (a.HasValue("initialModel"))
+    {
+      history = "; continued from " + std::filesystem::path(a.GetString("initialModel")).filename().string() + " (" +
+                std::to_string(model.metadata.trainingSteps) + " steps: " + model.metadata.trainingData + ")";
+    }
+    model.metadata.trainingData = Describe(a, sequencePaths, simulatedShare) + history;
     model.metadata.projectVersion = "0.1.0";
     model.metadata.created = CurrentTime();
-    torch::manual_seed(static_cast<uint64_t>(a.GetInt("seed")));
-    model.network = RAFT(RAFTConfiguration::For(model.metadata.variant));
 
     TrainingOptions options;
     options.steps = a.GetInt("steps");
@@ -147,6 +166,10 @@ main(int argc, char * argv[])
     const double validation = trainer.Validate();
     SaveModel(trainer.GetModel(), outputModel);
     std::cout << "Validation end-point error: " << validation << " px after " << trainer.CompletedSteps() << " steps\n";
+    if (a.HasValue("trainingPlot"))
+    {
+      PlotTrainingLog(options.logFile, a.GetString("trainingPlot"));
+    }
     a.SetReturnValue("validationEndPointError", validation);
     a.SetReturnValue("completedSteps", static_cast<double>(trainer.CompletedSteps()));
     return EXIT_SUCCESS;

@@ -53,6 +53,13 @@
   <parameters>
     <label>Network and optimisation</label>
     <description><![CDATA[Variant, schedule and loss]]></description>
+    <file fileExtensions=".pt">
+      <name>initialModel</name>
+      <label>Initial model</label>
+      <longflag>initialModel</longflag>
+      <channel>input</channel>
+      <description><![CDATA[Start from this model's weights (fine-tuning or continued training, with a fresh schedule) instead of random ones; its variant replaces --variant]]></description>
+    </file>
     <string-enumeration>
       <name>variant</name>
       <label>Variant</label>
@@ -203,6 +210,13 @@
       <longflag>log</longflag>
       <channel>output</channel>
       <description><![CDATA[CSV with loss, learning rate and validation end-point error per step]]></description>
+    </file>
+    <file fileExtensions=".png">
+      <name>trainingPlot</name>
+      <label>Training plot</label>
+      <longflag>trainingPlot</longflag>
+      <channel>output</channel>
+      <description><![CDATA[PNG of the loss and the validation end-point error over the steps of --log]]></description>
     </file>
   </parameters>
   <parameters>
