@@ -2,7 +2,8 @@
 # <prefix>/bin), where uraft::DefaultModelPath() finds them.
 file(GLOB uraft_shipped_models CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/Models/*.pt")
 foreach(model IN LISTS uraft_shipped_models)
-  configure_file("${model}" "${PROJECT_BINARY_DIR}/share/URAFT/Models/" COPYONLY)
+  get_filename_component(name "${model}" NAME)
+  configure_file("${model}" "${PROJECT_BINARY_DIR}/share/URAFT/Models/${name}" COPYONLY)
 endforeach()
 install(FILES ${uraft_shipped_models} DESTINATION ${CMAKE_INSTALL_DATADIR}/URAFT/Models)
 

@@ -16,5 +16,11 @@ if(BUILD_TESTING)
     test/itkURAFTImageRegistrationFilterTest.cxx)
   uraft_add_gtest(URAFTRegistrationTests
     SOURCES ${URAFTRegistrationTests_SOURCES}
-    LIBRARIES URAFTRegistrationLib URAFTMetrics URAFTSimulation)
+    LIBRARIES URAFTRegistrationLib URAFTMetrics)
+
+  # Acceptance targets of the shipped model (accuracy, comparison with demons); see Docs/Results.md.
+  uraft_add_gtest(URAFTModelQualityTests
+    SOURCES test/itkURAFTImageRegistrationFilterQualityTest.cxx
+    LIBRARIES URAFTRegistrationLib URAFTMetrics URAFTSimulation
+    LABELS ModelQuality)
 endif()

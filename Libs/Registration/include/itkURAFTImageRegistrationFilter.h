@@ -94,6 +94,8 @@ protected:
   URAFTImageRegistrationFilter();
   ~URAFTImageRegistrationFilter() override = default;
 
+  /** The moving image may lie on any grid: it is resampled onto the fixed one. */
+  void VerifyInputInformation() ITKv5_CONST override {}
   void GenerateOutputInformation() override;
   void GenerateInputRequestedRegion() override;
   void GenerateData() override;
