@@ -19,6 +19,27 @@ Normalize(const torch::Tensor & images, const Model & model)
 
 const char * const LogHeader = "step,loss,similarity,smoothness,learning_rate,validation_epe,seconds";
 
+/** Drops the log lines of steps after `lastStep`: a run stopped after its last checkpoint repeats them. */
+void
+TruncateLog(const std::filesystem::path & log, int64_t lastStep)
+{
+  std::ifstream in(log);
+  std::vector<std::string> kept;
+  for (std::string line; std::getline(in, line);)
+  {
+    if (kept.empty() || std::stoll(line.substr(0, line.find(','))) <= lastStep)
+    {
+      kept.push_back(line);
+    }
+  }
+  in.close();
+  std::ofstream out(log, std::ios::trunc);
+  for (const auto & line : kept)
+  {
+    out << line << '\n';
+  }
+}
+
 } // namespace
 
 double
@@ -184,6 +205,10 @@ Trainer::Run(const std::function<void(const TrainingProgress &)> & onStep)
       std::filesystem::create_directories(m_Options.logFile.parent_path());
     }
     const bool fresh = m_Step == 0 || !std::filesystem::exists(m_Options.logFile);
+    if (!fresh)
+    {
+      TruncateLog(m_Options.logFile, m_Step);
+    }
     m_Log.open(m_Options.logFile, fresh ? std::ios::trunc : std::ios::app);
     if (!m_Log)
     {

@@ -81,6 +81,8 @@ TEST(Trainer, ResumesFromItsCheckpoint)
     return std::make_unique<Trainer>(model, options, ShiftedTexture, std::vector<TrainingSample>{ validation });
   };
   makeTrainer(2)->Run();
+  // A run killed after its checkpoint logged a step that the resumed run repeats.
+  std::ofstream(folder / "log.csv", std::ios::app) << "3,0.5,0.5,0.1,0.0001,,1\n";
   auto resumed = makeTrainer(4);
   ASSERT_TRUE(resumed->Resume());
   EXPECT_EQ(resumed->CompletedSteps(), 2);
@@ -93,6 +95,6 @@ TEST(Trainer, ResumesFromItsCheckpoint)
   {
     ++lines;
   }
-  EXPECT_EQ(lines, 5); // header and four steps
+  EXPECT_EQ(lines, 5); // header and four steps, step 3 once
   EXPECT_GE(resumed->Validate(), 0.0);
 }

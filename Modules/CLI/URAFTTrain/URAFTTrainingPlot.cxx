@@ -77,7 +77,7 @@ PlotTrainingLog(const std::filesystem::path & log, const std::filesystem::path &
   auto y = [&](double value, double maximum) {
     return height - bottom - static_cast<int>((height - top - bottom) * value / std::max(1e-9, maximum * 1.05));
   };
-  const cv::Scalar axis(60, 60, 60), lossColour(200, 160, 120), meanColour(160, 90, 30), epeColour(40, 40, 220);
+  const cv::Scalar axis(60, 60, 60), lossColour(200, 160, 120), meanColour(160, 90, 30) // BGR: light and dark blue, epeColour(40, 40, 220);
   cv::rectangle(image, { left, top }, { width - right, height - bottom }, axis, 1);
   for (int tick = 0; tick <= 5; ++tick)
   {
@@ -115,7 +115,7 @@ PlotTrainingLog(const std::filesystem::path & log, const std::filesystem::path &
     }
     cv::circle(image, point, 4, epeColour, cv::FILLED, cv::LINE_AA);
   }
-  cv::putText(image, "U-RAFT training: loss (brown, 50-step mean) and validation EPE in px (red)", { left, 30 },
+  cv::putText(image, "U-RAFT training: loss (blue, 50-step mean) and validation EPE in px (red)", { left, 30 },
               cv::FONT_HERSHEY_SIMPLEX, 0.55, axis, 1, cv::LINE_AA);
   cv::putText(image, "step", { width / 2 - 15, height - 15 }, cv::FONT_HERSHEY_SIMPLEX, 0.5, axis, 1, cv::LINE_AA);
 
