@@ -77,7 +77,8 @@ PlotTrainingLog(const std::filesystem::path & log, const std::filesystem::path &
   auto y = [&](double value, double maximum) {
     return height - bottom - static_cast<int>((height - top - bottom) * value / std::max(1e-9, maximum * 1.05));
   };
-  const cv::Scalar axis(60, 60, 60), lossColour(200, 160, 120), meanColour(160, 90, 30) // BGR: light and dark blue, epeColour(40, 40, 220);
+  // OpenCV colours are BGR: light and dark blue for the loss, red for the validation error.
+  const cv::Scalar axis(60, 60, 60), lossColour(200, 160, 120), meanColour(160, 90, 30), epeColour(40, 40, 220);
   cv::rectangle(image, { left, top }, { width - right, height - bottom }, axis, 1);
   for (int tick = 0; tick <= 5; ++tick)
   {
