@@ -139,7 +139,7 @@ TEST(MotionCompensation, DiffeomorphicDemonsLiverCutsResidualMotionAndFindsTheRa
   CheckAccuracy(Tissue::Liver, CompensationMethod::DiffeomorphicDemons);
 }
 
-TEST(MotionCompensation, URAFTLungCutsResidualMotionAndFindsTheRate)
+TEST(MotionCompensation, ModelQualityURAFTLungCutsResidualMotionAndFindsTheRate)
 {
   if (const std::string missing = MissingModel(); !missing.empty())
   {
@@ -148,7 +148,7 @@ TEST(MotionCompensation, URAFTLungCutsResidualMotionAndFindsTheRate)
   CheckAccuracy(Tissue::Lung, CompensationMethod::URAFT);
 }
 
-TEST(MotionCompensation, URAFTLiverCutsResidualMotionAndFindsTheRate)
+TEST(MotionCompensation, ModelQualityURAFTLiverCutsResidualMotionAndFindsTheRate)
 {
   if (const std::string missing = MissingModel(); !missing.empty())
   {
@@ -157,7 +157,7 @@ TEST(MotionCompensation, URAFTLiverCutsResidualMotionAndFindsTheRate)
   CheckAccuracy(Tissue::Liver, CompensationMethod::URAFT);
 }
 
-TEST(MotionCompensation, URAFTLeavesLessResidualMotionThanDemons)
+TEST(MotionCompensation, ModelQualityURAFTLeavesLessResidualMotionThanDemons)
 {
   if (const std::string missing = MissingModel(); !missing.empty())
   {

@@ -52,7 +52,7 @@ Register(const ImageType * fixed, const ImageType * moving)
 
 } // namespace
 
-TEST(URAFTImageRegistrationFilter, IdentityPairGivesANearZeroField)
+TEST(URAFTModelQuality, FilterIdentityPairGivesANearZeroField)
 {
   REQUIRE_SHIPPED_MODEL();
   synthetic::Grid grid;
@@ -61,7 +61,7 @@ TEST(URAFTImageRegistrationFilter, IdentityPairGivesANearZeroField)
   EXPECT_LT(MeanDisplacementMagnitude(field), 0.3 * grid.spacing[0]);
 }
 
-TEST(URAFTImageRegistrationFilter, RecoversATranslationAndASmoothDeformation)
+TEST(URAFTModelQuality, FilterRecoversATranslationAndASmoothDeformation)
 {
   REQUIRE_SHIPPED_MODEL();
   synthetic::Grid grid;
@@ -86,7 +86,7 @@ TEST(URAFTImageRegistrationFilter, RecoversATranslationAndASmoothDeformation)
   EXPECT_LT(error, 0.4 * identity) << "identity EPE " << identity;
 }
 
-TEST(URAFTImageRegistrationFilter, BeatsDiffeomorphicDemonsOnSimulatedUltrasound)
+TEST(URAFTModelQuality, FilterBeatsDiffeomorphicDemonsOnSimulatedUltrasound)
 {
   REQUIRE_SHIPPED_MODEL();
   double uraftError = 0.0, demonsError = 0.0;

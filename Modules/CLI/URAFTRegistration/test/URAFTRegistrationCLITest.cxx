@@ -239,7 +239,7 @@ TEST_F(RegistrationCLI, ForeignModelFileFailsClearly)
   EXPECT_FALSE(fs::exists(m_Folder / "field.mha"));
 }
 
-TEST_F(RegistrationCLI, NetworkFieldAlignsImagesInPhysicalSpace)
+TEST_F(RegistrationCLI, ModelQualityNetworkFieldAlignsImagesInPhysicalSpace)
 {
   if (!fs::exists(fs::path(URAFT_BINARY_DIR) / "share" / "URAFT" / "Models" / "uraft-small.pt"))
   {
