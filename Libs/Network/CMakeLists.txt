@@ -3,6 +3,7 @@ add_library(URAFTNetwork STATIC
   src/uraftRAFTConfiguration.cxx
   src/uraftFeatureEncoder.cxx
   src/uraftCorrelationPyramid.cxx
+  src/uraftOnDemandCorrelation.cxx
   src/uraftConvGRU.cxx
   src/uraftUpdateBlock.cxx
   src/uraftRAFT.cxx
@@ -27,5 +28,6 @@ if(BUILD_TESTING)
       test/uraftModelFileTest.cxx
       test/uraftFlowEstimatorTest.cxx
       test/uraftTrainerTest.cxx
+      test/uraftOnDemandCorrelationTest.cxx
     LIBRARIES URAFTNetwork)
 endif()

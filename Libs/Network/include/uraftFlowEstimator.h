@@ -30,8 +30,15 @@ public:
    *  the tolerance (0 = always run every iteration). */
   void SetIterations(int iterations) { m_Iterations = iterations; }
   void SetConvergenceTolerance(double pixels) { m_ConvergenceTolerance = pixels; }
-  /** Work whose correlation volume would exceed this many bytes is refused with a clear error. */
+  /** Work whose correlation (the all-pairs volume, or the on-demand scratch) would exceed this many bytes is
+   *  refused with a clear error. */
   void SetMemoryBudget(double bytes) { m_MemoryBudget = bytes; }
+  /** How the network computes its correlation (RAFTImpl::SetCorrelationMode; Auto by default). The on-demand
+   *  mode needs memory linear in the frame size, which lets large frames pass the memory budget. */
+  void SetCorrelationMode(CorrelationMode mode) { m_Model.network->SetCorrelationMode(mode); }
+  CorrelationMode GetCorrelationMode() const { return m_Model.network->GetCorrelationMode(); }
+  /** Bytes of correlation memory a frame of this size (before padding) needs in the current mode. */
+  double CorrelationMemoryBytes(int64_t height, int64_t width) const;
 
   torch::Tensor Estimate(const torch::Tensor & fixed, const torch::Tensor & moving, const torch::Tensor & initialFlow = {});
 

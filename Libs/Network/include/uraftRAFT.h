@@ -2,6 +2,7 @@
 #define uraftRAFT_h
 
 #include "uraftFeatureEncoder.h"
+#include "uraftOnDemandCorrelation.h"
 #include "uraftRAFTConfiguration.h"
 #include "uraftUpdateBlock.h"
 
@@ -54,6 +55,11 @@ public:
                         bool keepAllIterations,
                         double convergenceTolerance);
 
+  /** How Refine computes the correlation: the all-pairs volume, on demand, or (Auto, the default) on demand for
+   *  feature maps from AutoOnDemandFeaturePixels on. A runtime choice, not stored in model files. */
+  void SetCorrelationMode(CorrelationMode mode) { m_CorrelationMode = mode; }
+  CorrelationMode GetCorrelationMode() const { return m_CorrelationMode; }
+
   const RAFTConfiguration & Configuration() const { return m_Configuration; }
   int64_t NumberOfParameters() const;
 
@@ -61,6 +67,7 @@ private:
   torch::Tensor Upsample(const torch::Tensor & flow, const torch::Tensor & mask) const;
 
   RAFTConfiguration m_Configuration;
+  CorrelationMode m_CorrelationMode = CorrelationMode::Auto;
   FeatureEncoder m_FeatureEncoder{ nullptr };
   FeatureEncoder m_ContextEncoder{ nullptr };
   UpdateBlock m_UpdateBlock{ nullptr };

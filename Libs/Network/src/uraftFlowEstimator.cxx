@@ -2,6 +2,7 @@
 
 #include "uraftCorrelationPyramid.h"
 
+#include <algorithm>
 #include <thread>
 
 namespace uraft
@@ -43,17 +44,38 @@ FlowEstimator::FlowEstimator(Model model, torch::Device device)
   m_Model.network->eval();
 }
 
+double
+FlowEstimator::CorrelationMemoryBytes(int64_t height, int64_t width) const
+{
+  // The network's grid: padded to a multiple of 8 and to at least 64 pixels (see Prepare), at 1/8 resolution.
+  const auto featureHeight = std::max<int64_t>(64, (height + 7) / 8 * 8) / 8;
+  const auto featureWidth = std::max<int64_t>(64, (width + 7) / 8 * 8) / 8;
+  const auto & configuration = m_Model.network->Configuration();
+  if (UsesOnDemandCorrelation(GetCorrelationMode(), featureHeight, featureWidth))
+  {
+    return OnDemandCorrelation::MemoryBytes(1,
+                                            featureHeight,
+                                            featureWidth,
+                                            configuration.featureDimension,
+                                            configuration.correlationLevels,
+                                            configuration.correlationRadius);
+  }
+  return CorrelationPyramid::MemoryBytes(1, featureHeight, featureWidth, configuration.correlationLevels);
+}
+
 void
 FlowEstimator::CheckMemory(int64_t height, int64_t width) const
 {
-  const auto bytes =
-    CorrelationPyramid::MemoryBytes(1, height / 8, width / 8, m_Model.network->Configuration().correlationLevels);
+  const auto bytes = CorrelationMemoryBytes(height, width);
   if (bytes > m_MemoryBudget)
   {
+    const bool onDemand = UsesOnDemandCorrelation(GetCorrelationMode(), height / 8, width / 8);
     throw std::runtime_error("a " + std::to_string(width) + "x" + std::to_string(height) + " frame needs " +
-                             std::to_string(static_cast<int64_t>(bytes / 1e6)) +
-                             " MB of correlation volume, over the memory budget of " +
-                             std::to_string(static_cast<int64_t>(m_MemoryBudget / 1e6)) + " MB; downsample the frames");
+                             std::to_string(static_cast<int64_t>(bytes / 1e6)) + " MB of " +
+                             (onDemand ? "on-demand correlation" : "correlation volume") +
+                             ", over the memory budget of " +
+                             std::to_string(static_cast<int64_t>(m_MemoryBudget / 1e6)) + " MB; downsample the frames" +
+                             (onDemand ? "" : " or compute the correlation on demand"));
   }
 }
 

@@ -2,6 +2,8 @@
 
 #include "uraftCorrelationPyramid.h"
 
+#include <optional>
+
 namespace uraft
 {
 
@@ -62,11 +64,19 @@ RAFTImpl::Refine(const FixedImageEncoding & fixed,
                  double convergenceTolerance)
 {
   TORCH_CHECK(iterations > 0, "at least one refinement iteration is needed");
-  const CorrelationPyramid correlation(
-    fixed.features, movingFeatures, m_Configuration.correlationLevels, m_Configuration.correlationRadius);
   const auto batch = fixed.features.size(0);
   const auto height = fixed.features.size(2);
   const auto width = fixed.features.size(3);
+  std::optional<CorrelationPyramid> allPairs;
+  std::optional<OnDemandCorrelation> onDemand;
+  if (UsesOnDemandCorrelation(m_CorrelationMode, height, width))
+  {
+    onDemand.emplace(fixed.features, movingFeatures, m_Configuration.correlationLevels, m_Configuration.correlationRadius);
+  }
+  else
+  {
+    allPairs.emplace(fixed.features, movingFeatures, m_Configuration.correlationLevels, m_Configuration.correlationRadius);
+  }
   const auto origin = CoordinateGrid(batch, height, width, fixed.features.options());
   auto flow = initialFlow.defined() ? DownsampleFlow(initialFlow) : torch::zeros_like(origin);
   auto hidden = fixed.hidden;
@@ -76,7 +86,8 @@ RAFTImpl::Refine(const FixedImageEncoding & fixed,
   {
     // As in RAFT, gradients do not flow through the lookup coordinates.
     flow = flow.detach();
-    auto lookup = correlation.Lookup(origin + flow);
+    const auto coordinates = origin + flow;
+    auto lookup = onDemand ? onDemand->Lookup(coordinates) : allPairs->Lookup(coordinates);
     auto step = m_UpdateBlock(hidden, fixed.context, lookup, flow);
     hidden = step.hidden;
     flow = flow + step.flowDelta;
