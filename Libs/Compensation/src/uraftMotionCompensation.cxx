@@ -375,7 +375,12 @@ CompensationResult CompensateRespiratoryMotion(const ImageSequence & sequence, c
     irregular = irregular ||
                 std::abs((sequence.timestamps[i] - sequence.timestamps[i - 1]) * result.frameRate - 1.0) > 0.1;
   }
-  if (irregular && parameters.frameRate <= 0.0)
+  bool increasing = true;
+  for (std::size_t i = 1; i < n; ++i)
+  {
+    increasing = increasing && sequence.timestamps[i] > sequence.timestamps[i - 1];
+  }
+  if (irregular && increasing && parameters.frameRate <= 0.0)
   {
     uniform = ResampleUniformly(sequence.timestamps, result.respiratorySignal, result.frameRate);
   }

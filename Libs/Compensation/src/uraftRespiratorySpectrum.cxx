@@ -388,6 +388,10 @@ ImageType::Pointer DominantFrequencyMap(const DisplacementFieldSequence & fields
     {
       resample = resample || std::abs((times[i] - times[i - 1]) * sampleRate - 1.0) > 0.1;
     }
+    for (std::size_t i = 1; i < frames; ++i)
+    {
+      resample = resample && times[i] > times[i - 1]; // unordered time stamps: take the samples as uniform
+    }
   }
   std::vector<const VectorType *> buffers(frames);
   for (std::size_t i = 0; i < frames; ++i)

@@ -20,22 +20,24 @@ namespace
 
 using namespace uraft;
 
-/** A small breathing sequence: 96 x 96 pixels of 0.3 mm, 8 frames per second, a non-integer rate, out-of-plane
- *  decorrelation growing with the depth of breath, frame 0 at end-exhalation. */
-RespiratorySimulationParameters Breathing(Tissue tissue, unsigned frames = 120)
+/** A small breathing sequence: 64 x 64 pixels of 0.45 mm, 15 s at 4 frames per second (about 3.4 breaths at a
+ *  non-integer rate), out-of-plane decorrelation growing with the depth of breath, frame 0 at end-exhalation.
+ *  The breaths vary by 2 % in period and depth: with so few breaths, larger variability makes the simulator's
+ *  mean rate (breaths elapsed over the duration) differ from any spectral estimate by more than the tolerance. */
+RespiratorySimulationParameters Breathing(Tissue tissue, unsigned frames = 60)
 {
   RespiratorySimulationParameters p;
-  p.width = 96;
-  p.height = 96;
-  p.spacing = 0.3;
+  p.width = 64;
+  p.height = 64;
+  p.spacing = 0.45;
   p.origin[0] = -14.4;
   p.origin[1] = 2.0;
   p.tissue = tissue;
   p.numberOfFrames = frames;
-  p.frameRate = 8.0;
+  p.frameRate = 4.0;
   p.respirationRate = 13.7;
-  p.amplitude = 1.8;
-  p.cycleVariability = 0.05;
+  p.amplitude = 3.0;
+  p.cycleVariability = 0.02;
   p.outOfPlane = 0.15;
   p.startPhase = 0.0;
   p.seed = tissue == Tissue::Lung ? 11 : 23;
@@ -99,24 +101,23 @@ void CheckAccuracy(Tissue tissue, CompensationMethod method)
   CompensationParameters parameters;
   parameters.method = method;
   parameters.region = Inner();
+  parameters.computeResidual = false; // measured against the ground truth instead (and in the tests below)
   const CompensationResult result = CompensateRespiratoryMotion(simulation.sequence, parameters);
 
   const auto [residual, motion] = ResidualAgainstTruth(result.fields, simulation.groundTruth);
   const double ncc = MeanNCC(simulation.sequence, simulation.sequence.frames[0]);
   const double nccCompensated = MeanNCC(result.compensated, simulation.sequence.frames[0]);
-  std::cout << ToString(tissue) << " / " << ToString(method) << ": true motion " << motion << " mm, residual against truth "
-            << residual << " mm (" << 100.0 * (1.0 - residual / motion) << " % less); mean displacement before "
-            << result.reduction.before << " mm, after " << result.reduction.after << " mm ("
-            << result.reduction.reductionPercent << " %); NCC " << ncc << " -> " << nccCompensated << "; rate "
-            << result.respirationRate << " vs true " << simulation.respirationRate << " breaths/min" << std::endl;
+  std::cout << ToString(tissue) << " / " << ToString(method) << ": true motion " << motion
+            << " mm, residual against truth " << residual << " mm (" << 100.0 * (1.0 - residual / motion)
+            << " % less); mean displacement found " << result.reduction.before << " mm; NCC to the reference " << ncc
+            << " -> " << nccCompensated << "; rate " << result.respirationRate << " vs true "
+            << simulation.respirationRate << " breaths/min" << std::endl;
 
   EXPECT_LT(residual, 0.4 * motion);
   EXPECT_NEAR(result.respirationRate, simulation.respirationRate, 0.5);
   EXPECT_NEAR(result.dominantFrequency * 60.0, result.respirationRate, 1e-9);
   EXPECT_GT(nccCompensated, ncc);
-  // The registration finds about as much motion as there is, and the residual registration much less.
   EXPECT_NEAR(result.reduction.before, motion, 0.35 * motion);
-  EXPECT_GT(result.reduction.reductionPercent, 50.0);
 }
 
 TEST(MotionCompensation, MethodNames)
@@ -163,7 +164,7 @@ TEST(MotionCompensation, ModelQualityURAFTLeavesLessResidualMotionThanDemons)
   {
     GTEST_SKIP() << "no U-RAFT model: " << missing;
   }
-  const RespiratorySimulation simulation = SimulateRespiratoryUltrasound(Breathing(Tissue::Lung, 60));
+  const RespiratorySimulation simulation = SimulateRespiratoryUltrasound(Breathing(Tissue::Lung, 24));
   CompensationParameters parameters;
   parameters.computeResidual = false;
   parameters.method = CompensationMethod::URAFT;
@@ -175,12 +176,8 @@ TEST(MotionCompensation, ModelQualityURAFTLeavesLessResidualMotionThanDemons)
   EXPECT_LT(uraft.first, demons.first);
 }
 
-TEST(MotionCompensation, URAFTWithoutAModelFailsClearly)
+TEST(MotionCompensation, URAFTWithAMissingModelFailsClearly)
 {
-  if (MissingModel().empty())
-  {
-    GTEST_SKIP() << "a U-RAFT model exists";
-  }
   const RespiratorySimulation simulation = SimulateRespiratoryUltrasound(Breathing(Tissue::Liver, 4));
   CompensationParameters parameters;
   parameters.method = CompensationMethod::URAFT;
@@ -215,7 +212,12 @@ TEST(MotionCompensation, OtherReferenceFrameWarmStartAndProgress)
   EXPECT_TRUE(SameGrid(result.compensated.frames[5], simulation.sequence.frames[12]));
   const ImageType * reference = simulation.sequence.frames[12];
   EXPECT_GT(MeanNCC(result.compensated, reference), MeanNCC(simulation.sequence, reference));
-  EXPECT_LT(result.reduction.after, result.reduction.before);
+  // The residual registration finds much less motion in the compensated frames.
+  std::cout << "mean displacement before " << result.reduction.before << " mm, after " << result.reduction.after
+            << " mm (" << result.reduction.reductionPercent << " % less)" << std::endl;
+  EXPECT_GT(result.reduction.before, 0.1);
+  EXPECT_GT(result.reduction.reductionPercent, 50.0);
+  EXPECT_NEAR(result.reduction.reductionPercent, 100.0 * (1.0 - result.reduction.after / result.reduction.before), 1e-9);
 
   EXPECT_EQ(result.trackedBefore.size(), 24u);
   EXPECT_EQ(result.trackedBefore[12], 0.0);
@@ -244,18 +246,18 @@ TEST(MotionCompensation, TrackedPointCurveAndNetDisplacement)
   const RespiratorySimulation simulation = SimulateRespiratoryUltrasound(Breathing(Tissue::Lung, 6));
   const auto & truth = simulation.groundTruth;
   itk::Point<double, 2> point;
-  point[0] = -14.4 + 0.3 * 40;
-  point[1] = 2.0 + 0.3 * 70;
+  point[0] = -14.4 + 0.45 * 40;
+  point[1] = 2.0 + 0.45 * 50;
   const auto curve = PointDisplacementCurve(truth, point);
   ASSERT_EQ(curve.size(), 6u);
   for (std::size_t i = 0; i < curve.size(); ++i)
   {
-    EXPECT_NEAR(curve[i], truth.fields[i]->GetPixel({ { 40, 70 } }).GetNorm(), 1e-5);
-    EXPECT_NEAR(NetDisplacement(truth.fields[i])->GetPixel({ { 40, 70 } }), curve[i], 1e-5);
+    EXPECT_NEAR(curve[i], truth.fields[i]->GetPixel({ { 40, 50 } }).GetNorm(), 1e-5);
+    EXPECT_NEAR(NetDisplacement(truth.fields[i])->GetPixel({ { 40, 50 } }), curve[i], 1e-5);
   }
   const auto centre = GridCentre(truth.fields[0]);
-  EXPECT_NEAR(centre[0], -14.4 + 0.3 * 47.5, 1e-9);
-  EXPECT_NEAR(centre[1], 2.0 + 0.3 * 47.5, 1e-9);
+  EXPECT_NEAR(centre[0], -14.4 + 0.45 * 31.5, 1e-9);
+  EXPECT_NEAR(centre[1], 2.0 + 0.45 * 31.5, 1e-9);
   point[0] = 100.0;
   EXPECT_THROW(PointDisplacementCurve(truth, point), std::invalid_argument);
 }

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <numeric>
 #include <random>
+#include <utility>
 #include <vector>
 
 namespace
@@ -53,9 +54,10 @@ TEST(RespiratorySpectrum, HannWindowAndPaddedLength)
 TEST(RespiratorySpectrum, FindsANonIntegerRateBetweenBins)
 {
   // 15 s at 8 fps: bins are 4 breaths/min apart, the rate lies between two of them.
-  for (const double rate : { 6.3, 13.7, 17.1, 25.4 })
+  // (A slow rate needs a longer recording: 6.3 breaths/min over 30 s is about three breaths.)
+  for (const auto [rate, frames] : { std::pair{ 6.3, 240 }, { 13.7, 120 }, { 17.1, 120 }, { 25.4, 120 } })
   {
-    const Spectrum spectrum = ComputeSpectrum(Sine(rate, 8.0, 120, 2.0), 8.0);
+    const Spectrum spectrum = ComputeSpectrum(Sine(rate, 8.0, frames, 2.0), 8.0);
     ASSERT_TRUE(spectrum.peakFound) << rate;
     EXPECT_NEAR(spectrum.Rate(), rate, 0.1) << rate;
     EXPECT_NEAR(spectrum.peakAmplitude, 2.0, 0.3) << rate;

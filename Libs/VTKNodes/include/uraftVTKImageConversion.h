@@ -14,8 +14,8 @@ namespace uraft
  *  vtkImageData::SetDirectionMatrix); a 2-D image is the z = 0 slice of a 1-slice volume with z spacing 1 and the
  *  2 x 2 direction embedded in the upper-left block. A 2D+t sequence (a 3-D image) maps to a volume whose slices
  *  along z are the frames. Pixels are float; vectors (mm, physical space, as in ITK) are float tuples named
- *  "Displacement" and set as the point data's active vectors (and active scalars, so that imaging filters see
- *  them); scalar images are named "ImageScalars". */
+ *  "Displacement", the point data's active scalars (with 3 components also its active vectors: VTK's vector
+ *  attribute needs 3); scalar images are named "ImageScalars". */
 
 vtkSmartPointer<vtkImageData> ToVTKImage(const ImageType * image);
 vtkSmartPointer<vtkImageData> ToVTKImage(const SequenceImageType * image);

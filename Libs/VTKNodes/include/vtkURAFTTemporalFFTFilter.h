@@ -36,7 +36,7 @@ class vtkURAFTTemporalFFTFilter : public vtkImageAlgorithm
 {
 public:
   static vtkURAFTTemporalFFTFilter * New();
-  vtkTypeMacro(vtkURAFTTemporalFFTFilter, vtkImageAlgorithm);
+  vtkTypeMacro(vtkURAFTTemporalFFTFilter, vtkImageAlgorithm)
   void PrintSelf(ostream & os, vtkIndent indent) override;
 
   /** Frames per second; <= 0 (default) takes it from the input's time stamps, z spacing or "time" column. */

@@ -28,7 +28,7 @@ class vtkURAFTWarpImageFilter : public vtkImageAlgorithm
 {
 public:
   static vtkURAFTWarpImageFilter * New();
-  vtkTypeMacro(vtkURAFTWarpImageFilter, vtkImageAlgorithm);
+  vtkTypeMacro(vtkURAFTWarpImageFilter, vtkImageAlgorithm)
   void PrintSelf(ostream & os, vtkIndent indent) override;
 
   /** The displacement field (input port 1). */

@@ -192,7 +192,10 @@ vtkSmartPointer<vtkImageData> VectorsToVTK(const TField * field, int components)
     }
   }
   out->GetPointData()->SetScalars(array);
-  out->GetPointData()->SetVectors(array);
+  if (components == 3)
+  {
+    out->GetPointData()->SetVectors(array); // VTK's vector attribute has 3 components
+  }
   return out;
 }
 

@@ -79,7 +79,7 @@ vtkSmartPointer<vtkImageData> ScalarsAsVectors(vtkImageData * image, vtkDataArra
   {
     vectors->SetTuple2(i, scalars->GetComponent(i, 0), 0.0);
   }
-  copy->GetPointData()->SetVectors(vectors);
+  copy->GetPointData()->SetScalars(vectors);
   return copy;
 }
 

@@ -81,9 +81,10 @@ TEST(VTKImageConversion, DisplacementFieldRoundTripWithTwoAndThreeComponents)
   for (const int components : { 2, 3 })
   {
     const auto vtk = ToVTKImage(field.GetPointer(), components);
-    ASSERT_NE(vtk->GetPointData()->GetVectors(), nullptr);
-    EXPECT_EQ(vtk->GetPointData()->GetVectors()->GetNumberOfComponents(), components);
-    EXPECT_STREQ(vtk->GetPointData()->GetVectors()->GetName(), "Displacement");
+    ASSERT_NE(vtk->GetPointData()->GetScalars(), nullptr);
+    EXPECT_EQ(vtk->GetPointData()->GetScalars()->GetNumberOfComponents(), components);
+    EXPECT_STREQ(vtk->GetPointData()->GetScalars()->GetName(), "Displacement");
+    EXPECT_EQ(vtk->GetPointData()->GetVectors() != nullptr, components == 3);
     const auto back = ToITKDisplacementField(vtk);
     ExpectSameGeometry<DisplacementFieldType>(field, back);
     for (unsigned i = 0; i < field->GetLargestPossibleRegion().GetNumberOfPixels(); ++i)

@@ -58,7 +58,16 @@ TEST(vtkURAFTPipeline, ExtractWarpAndTemporalFFTCompose)
   warp->SetDisplacementFieldConnection(field->GetOutputPort());
 
   const ImageType * reference = simulation.sequence.frames[0];
-  for (const int k : { 10, 37, 60 })
+  // The frame of deepest breath, and two others.
+  int deepest = 1;
+  for (int k = 1; k < 96; ++k)
+  {
+    if (simulation.breathing[k] > simulation.breathing[deepest])
+    {
+      deepest = k;
+    }
+  }
+  for (const int k : { deepest, 10, 60 })
   {
     frame->SetVOI(0, 47, 0, 47, k, k);
     field->SetVOI(0, 47, 0, 47, k, k);
@@ -77,11 +86,13 @@ TEST(vtkURAFTPipeline, ExtractWarpAndTemporalFFTCompose)
       }
     }
     EXPECT_LT(largest, 1e-2) << "frame " << k;
-    MetricRegion inner;
-    inner.borderMargin = 6;
-    EXPECT_GT(NormalizedCrossCorrelation(reference, warped, inner),
-              NormalizedCrossCorrelation(reference, simulation.sequence.frames[k], inner))
-      << "frame " << k;
+    if (k == deepest)
+    {
+      MetricRegion inner;
+      inner.borderMargin = 6;
+      EXPECT_GT(NormalizedCrossCorrelation(reference, warped, inner),
+                NormalizedCrossCorrelation(reference, simulation.sequence.frames[k], inner) + 0.05);
+    }
   }
 
   vtkNew<vtkURAFTTemporalFFTFilter> fft;

@@ -164,7 +164,7 @@ TEST(vtkURAFTTemporalFFTFilter, FrameRateBandAndScalarInput)
   values->SetNumberOfTuples(image->GetNumberOfPoints());
   for (vtkIdType i = 0; i < image->GetNumberOfPoints(); ++i)
   {
-    values->SetValue(i, static_cast<float>(image->GetPointData()->GetVectors()->GetComponent(i, 1)));
+    values->SetValue(i, static_cast<float>(image->GetPointData()->GetScalars()->GetComponent(i, 1)));
   }
   scalar->GetPointData()->SetScalars(values);
   vtkNew<vtkURAFTTemporalFFTFilter> scalarFFT;

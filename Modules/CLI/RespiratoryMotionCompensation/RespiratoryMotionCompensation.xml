@@ -1,0 +1,218 @@
+<?xml version="1.0" encoding="utf-8"?>
+<executable>
+  <category>Ultrasound.U-RAFT</category>
+  <title>Respiratory Motion Compensation</title>
+  <description><![CDATA[Compensates respiratory motion in a 2D+t ultrasound sequence. Every frame is registered to a reference frame (U-RAFT network, or a demons baseline), each registration starting from the previous frame's field, and warped onto the reference. The compensated frames are registered to the reference again to measure the residual motion. Reports the mean displacement before and after compensation and its reduction, the displacement of a tracked point through the sequence, and the temporal spectrum of the motion: per-pixel dominant frequency and the respiration rate (spectral peak of the motion's first principal component in a physiological band). Displacement fields follow the ITK convention: on the reference grid, in mm, reference(x) ~ frame(x + u(x)).]]></description>
+  <version>0.1.0</version>
+  <documentation-url>https://example.org/uraft/modules/RespiratoryMotionCompensation</documentation-url>
+  <license>BSD-3-Clause</license>
+  <contributor>U-RAFT project</contributor>
+  <acknowledgements><![CDATA[Built on the Insight Toolkit (ITK) for registration and resampling, the Visualization Toolkit (VTK) for the FFT, and OpenCV for video input and the report's plots. The network follows RAFT (Teed and Deng, 2020).]]></acknowledgements>
+
+  <parameters>
+    <label>Input and outputs</label>
+    <description><![CDATA[The sequence to compensate and the results to write.]]></description>
+    <file fileExtensions=".igs.mha,.igs.nrrd,.mha,.mhd,.nrrd,.nii.gz,.mp4,.avi">
+      <name>inputSequence</name>
+      <label>Input sequence</label>
+      <description><![CDATA[2D+t sequence: a PLUS recording (.igs.mha/.igs.nrrd, frame times from Seq_FrameNNNN_Timestamp), a plain 3-D .mha/.nrrd whose third axis is the frame (frame interval = third spacing), or an .mp4/.avi cine loop (frame rate from the file).]]></description>
+      <channel>input</channel>
+      <longflag>inputSequence</longflag>
+    </file>
+    <file fileExtensions=".igs.mha,.igs.nrrd,.mha,.nrrd">
+      <name>outputSequence</name>
+      <label>Compensated sequence</label>
+      <description><![CDATA[Every frame warped onto the reference frame: same grid, same time stamps, float pixels.]]></description>
+      <channel>output</channel>
+      <longflag>outputSequence</longflag>
+    </file>
+    <file fileExtensions=".mha,.nrrd">
+      <name>outputDisplacementFieldSequence</name>
+      <label>Displacement fields</label>
+      <description><![CDATA[The displacement field of every frame as one 3-D image (x, y, frame) of 2-D vectors in mm on the reference grid, with the frames' time stamps.]]></description>
+      <channel>output</channel>
+      <longflag>outputDisplacementFieldSequence</longflag>
+    </file>
+    <table fileExtensions=".csv">
+      <name>outputTable</name>
+      <label>Per-frame table</label>
+      <description><![CDATA[CSV, one row per frame: index, time (s), mean displacement before compensation (mm), mean residual displacement after (mm), displacement of the tracked point before and after (mm).]]></description>
+      <channel>output</channel>
+      <longflag>outputTable</longflag>
+    </table>
+    <table fileExtensions=".csv">
+      <name>outputSpectrum</name>
+      <label>Spectrum</label>
+      <description><![CDATA[CSV: frequency (Hz), rate (breaths/min) and amplitude (mm) of the spectrum of the respiratory signal.]]></description>
+      <channel>output</channel>
+      <longflag>outputSpectrum</longflag>
+    </table>
+    <directory>
+      <name>outputReport</name>
+      <label>Report folder</label>
+      <description><![CDATA[Folder (created if needed) receiving PNG plots: displacement of the tracked point and mean displacement over time before and after compensation, the spectrum with its peak, the dominant-frequency map, and the reference, original and compensated frames side by side.]]></description>
+      <channel>output</channel>
+      <longflag>outputReport</longflag>
+    </directory>
+    <double>
+      <name>meanDisplacementBefore</name>
+      <label>Mean displacement before (mm)</label>
+      <description><![CDATA[Mean over the frames (the reference excluded) of the mean net displacement ||u(x)||.]]></description>
+      <channel>output</channel>
+    </double>
+    <double>
+      <name>meanDisplacementAfter</name>
+      <label>Mean displacement after (mm)</label>
+      <description><![CDATA[The same for the residual motion of the compensated frames.]]></description>
+      <channel>output</channel>
+    </double>
+    <double>
+      <name>reductionPercent</name>
+      <label>Reduction (%)</label>
+      <description><![CDATA[100 (1 - after / before).]]></description>
+      <channel>output</channel>
+    </double>
+    <double>
+      <name>respirationRate</name>
+      <label>Respiration rate (breaths/min)</label>
+      <description><![CDATA[Peak of the respiratory spectrum in the physiological band; 0 when it cannot be measured.]]></description>
+      <channel>output</channel>
+    </double>
+    <double>
+      <name>dominantFrequency</name>
+      <label>Dominant frequency (Hz)</label>
+      <description><![CDATA[The respiration rate in Hz.]]></description>
+      <channel>output</channel>
+    </double>
+  </parameters>
+
+  <parameters>
+    <label>Registration</label>
+    <description><![CDATA[Method, reference and timing.]]></description>
+    <string-enumeration>
+      <name>registrationMethod</name>
+      <label>Method</label>
+      <description><![CDATA[uraft: the U-RAFT network (the shipped model, or --model); demons: Thirion's demons; symmetricDemons: demons with symmetric forces; diffeomorphicDemons: diffeomorphic demons.]]></description>
+      <longflag>registrationMethod</longflag>
+      <default>uraft</default>
+      <element>uraft</element>
+      <element>demons</element>
+      <element>symmetricDemons</element>
+      <element>diffeomorphicDemons</element>
+    </string-enumeration>
+    <file fileExtensions=".pt">
+      <name>model</name>
+      <label>Network model</label>
+      <description><![CDATA[U-RAFT model file (uraft method only); by default the model shipped with the project.]]></description>
+      <channel>input</channel>
+      <longflag>model</longflag>
+    </file>
+    <integer>
+      <name>iterations</name>
+      <label>Iterations</label>
+      <description><![CDATA[uraft: refinement iterations of the network; demons: iterations at every pyramid level. 0 uses the method's default.]]></description>
+      <longflag>iterations</longflag>
+      <default>0</default>
+      <constraints>
+        <minimum>0</minimum>
+        <maximum>10000</maximum>
+        <step>1</step>
+      </constraints>
+    </integer>
+    <integer>
+      <name>referenceFrame</name>
+      <label>Reference frame</label>
+      <description><![CDATA[Index of the frame every other frame is registered to (0 is the first).]]></description>
+      <longflag>referenceFrame</longflag>
+      <default>0</default>
+    </integer>
+    <double>
+      <name>frameRate</name>
+      <label>Frame rate (frames/s)</label>
+      <description><![CDATA[Overrides the timing of the file (must be positive); by default the frame rate comes from the time stamps, the third spacing or the video.]]></description>
+      <longflag>frameRate</longflag>
+    </double>
+    <double-vector>
+      <name>trackPoint</name>
+      <label>Tracked point (mm)</label>
+      <description><![CDATA[Physical point x,y (mm) whose displacement is followed through the sequence; by default the centre of the image.]]></description>
+      <longflag>trackPoint</longflag>
+    </double-vector>
+    <boolean>
+      <name>coldStart</name>
+      <label>Cold start</label>
+      <description><![CDATA[Register every frame from zero motion instead of starting from the previous frame's field. Warm starts follow the breathing and converge faster; a network that drifts from a good initial field accumulates that drift over the sequence, which a cold start avoids.]]></description>
+      <longflag>coldStart</longflag>
+      <default>false</default>
+    </boolean>
+    <integer>
+      <name>threads</name>
+      <label>Threads</label>
+      <description><![CDATA[Number of threads; 0 uses all cores.]]></description>
+      <longflag>threads</longflag>
+      <default>0</default>
+      <constraints>
+        <minimum>0</minimum>
+        <maximum>1024</maximum>
+        <step>1</step>
+      </constraints>
+    </integer>
+  </parameters>
+
+  <parameters advanced="true">
+    <label>Analysis</label>
+    <description><![CDATA[Respiratory band, signal and statistics.]]></description>
+    <double>
+      <name>minimumRate</name>
+      <label>Lowest rate (breaths/min)</label>
+      <description><![CDATA[Lower end of the band searched for the respiratory peak.]]></description>
+      <longflag>minimumRate</longflag>
+      <default>4</default>
+      <constraints>
+        <minimum>0</minimum>
+        <maximum>200</maximum>
+        <step>0.5</step>
+      </constraints>
+    </double>
+    <double>
+      <name>maximumRate</name>
+      <label>Highest rate (breaths/min)</label>
+      <description><![CDATA[Upper end of the band (clamped below the Nyquist rate of the sequence).]]></description>
+      <longflag>maximumRate</longflag>
+      <default>40</default>
+      <constraints>
+        <minimum>0.5</minimum>
+        <maximum>600</maximum>
+        <step>0.5</step>
+      </constraints>
+    </double>
+    <string-enumeration>
+      <name>signalMethod</name>
+      <label>Respiratory signal</label>
+      <description><![CDATA[principalComponent: score of the first principal component of the fields over time; meanAxial: mean axial displacement.]]></description>
+      <longflag>signalMethod</longflag>
+      <default>principalComponent</default>
+      <element>principalComponent</element>
+      <element>meanAxial</element>
+    </string-enumeration>
+    <integer>
+      <name>borderMargin</name>
+      <label>Border margin (pixels)</label>
+      <description><![CDATA[Pixels along each edge left out of the mean displacements and the respiratory signal.]]></description>
+      <longflag>borderMargin</longflag>
+      <default>0</default>
+      <constraints>
+        <minimum>0</minimum>
+        <maximum>1000</maximum>
+        <step>1</step>
+      </constraints>
+    </integer>
+    <boolean>
+      <name>skipResidual</name>
+      <label>Skip the residual registration</label>
+      <description><![CDATA[Do not register the compensated frames again (halves the run time; no after values).]]></description>
+      <longflag>skipResidual</longflag>
+      <default>false</default>
+    </boolean>
+  </parameters>
+</executable>
