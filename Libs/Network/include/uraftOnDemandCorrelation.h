@@ -42,7 +42,8 @@ bool UsesOnDemandCorrelation(CorrelationMode mode, int64_t height, int64_t width
  *  fractional weights: each lookup gathers the (2r+2)^2 integer neighbours' feature vectors, takes their dot
  *  products with the fixed vector and interpolates those. The work goes a few rows of fixed pixels at a time, so
  *  memory stays linear in the number of pixels; each lookup costs O(H W D levels (2r+2)^2), at every step.
- *  Differentiable with respect to both feature maps. */
+ *  Differentiable with respect to both feature maps; without autograd on the CPU (inference), one fused pass
+ *  reads the neighbours in place instead of gathering copies. */
 class OnDemandCorrelation
 {
 public:
@@ -67,6 +68,9 @@ public:
   static constexpr double DefaultChunkBytes = 32.0e6;
 
 private:
+  /** The lookup without autograd on the CPU: per pixel and level, the dot products with the integer neighbours
+   *  read in place and their interpolation, in parallel over rows. */
+  torch::Tensor FusedLookup(const torch::Tensor & coordinates) const;
   static int64_t ChunkRows(int64_t batch, int64_t height, int64_t width, int64_t dimension, int radius,
                            double chunkBytes);
 
@@ -77,6 +81,7 @@ private:
   int m_Radius;
   int64_t m_Batch, m_Dimension, m_Height, m_Width;
   int64_t m_RowsPerChunk;
+  bool m_Fused; ///< inference on the CPU: one pass over the pixels, no gathered copies (FusedLookup)
 };
 
 } // namespace uraft

@@ -1,6 +1,9 @@
 #include "uraftOnDemandCorrelation.h"
 
+#include <ATen/Parallel.h>
+
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <stdexcept>
 
@@ -8,6 +11,36 @@ namespace uraft
 {
 
 namespace F = torch::nn::functional;
+
+namespace
+{
+
+/** Dot product of two float vectors, with independent partial sums that the compiler vectorises. */
+inline float
+Dot(const float * a, const float * b, int64_t n)
+{
+  std::array<float, 8> partial{};
+  int64_t i = 0;
+  for (; i + 8 <= n; i += 8)
+  {
+    for (int k = 0; k < 8; ++k)
+    {
+      partial[k] += a[i + k] * b[i + k];
+    }
+  }
+  float sum = 0.0f;
+  for (; i < n; ++i)
+  {
+    sum += a[i] * b[i];
+  }
+  for (float value : partial)
+  {
+    sum += value;
+  }
+  return sum;
+}
+
+} // namespace
 
 std::string
 ToString(CorrelationMode mode)
@@ -88,6 +121,89 @@ OnDemandCorrelation::OnDemandCorrelation(const torch::Tensor & fixedFeatures,
   }
   m_Steps = torch::arange(-radius, radius + 2, fixedFeatures.options().dtype(torch::kLong).requires_grad(false));
   m_RowsPerChunk = ChunkRows(m_Batch, m_Height, m_Width, m_Dimension, radius, chunkBytes);
+  m_Fused = !(torch::GradMode::is_enabled() && (fixedFeatures.requires_grad() || movingFeatures.requires_grad())) &&
+            fixedFeatures.device().is_cpu() && fixedFeatures.scalar_type() == torch::kFloat &&
+            movingFeatures.scalar_type() == torch::kFloat;
+}
+
+torch::Tensor
+OnDemandCorrelation::FusedLookup(const torch::Tensor & coordinates) const
+{
+  const int64_t window = 2 * m_Radius + 1;
+  const int64_t span = window + 1;
+  const int64_t levels = static_cast<int64_t>(m_Moving.size());
+  const int64_t channels = levels * window * window;
+  const int64_t plane = m_Height * m_Width;
+  auto output = torch::empty({ m_Batch, channels, m_Height, m_Width }, m_Fixed.options());
+  const auto points = coordinates.to(torch::kFloat).contiguous();
+  const float * coordinate = points.data_ptr<float>();
+  const float * fixed = m_Fixed.data_ptr<float>();
+  float * out = output.data_ptr<float>();
+  std::vector<const float *> moving;
+  for (const auto & level : m_Moving)
+  {
+    moving.push_back(level.data_ptr<float>());
+  }
+  const int64_t dimension = m_Dimension;
+  const int radius = m_Radius;
+  // One task per row of fixed pixels; each pixel's neighbours are read in place (no gathered copy), so the
+  // work is the (2r+2)^2 dot products per pixel and level.
+  at::parallel_for(0, m_Batch * m_Height, 1, [&](int64_t begin, int64_t end) {
+    std::vector<float> correlation(static_cast<size_t>(span * span));
+    for (int64_t task = begin; task < end; ++task)
+    {
+      const int64_t n = task / m_Height;
+      const int64_t y = task % m_Height;
+      for (int64_t x = 0; x < m_Width; ++x)
+      {
+        const int64_t pixel = y * m_Width + x;
+        const float * f = fixed + ((n * m_Height + y) * m_Width + x) * dimension;
+        const float cx = coordinate[(n * 2) * plane + pixel];
+        const float cy = coordinate[(n * 2 + 1) * plane + pixel];
+        for (int64_t level = 0; level < levels; ++level)
+        {
+          const auto [height, width] = m_LevelSizes[static_cast<size_t>(level)];
+          const int64_t paddedWidth = width + 2;
+          const float scale = 1.0f / static_cast<float>(int64_t{ 1 } << level);
+          // As grid_sample with align_corners does, a level one pixel wide (high) is read at that pixel only.
+          // Coordinates far outside (or not finite) read only the zero border.
+          auto bounded = [](float value) { return std::isfinite(value) ? std::clamp(value, -1.0e6f, 1.0e6f) : -1.0e6f; };
+          const float lx = width > 1 ? bounded(cx * scale) : 0.0f;
+          const float ly = height > 1 ? bounded(cy * scale) : 0.0f;
+          const float x0 = std::floor(lx);
+          const float y0 = std::floor(ly);
+          const float wx = lx - x0;
+          const float wy = ly - y0;
+          const float * base = moving[static_cast<size_t>(level)] + n * (height + 2) * paddedWidth * dimension;
+          for (int64_t a = 0; a < span; ++a)
+          {
+            const int64_t row =
+              height > 1 ? std::clamp<int64_t>(static_cast<int64_t>(y0) + a - radius, -1, height) + 1 : 1;
+            for (int64_t b = 0; b < span; ++b)
+            {
+              const int64_t column =
+                width > 1 ? std::clamp<int64_t>(static_cast<int64_t>(x0) + b - radius, -1, width) + 1 : 1;
+              const bool border = row == 0 || row == height + 1 || column == 0 || column == width + 1;
+              correlation[static_cast<size_t>(a * span + b)] =
+                border ? 0.0f : Dot(f, base + (row * paddedWidth + column) * dimension, dimension);
+            }
+          }
+          float * target = out + (n * channels + level * window * window) * plane + pixel;
+          for (int64_t i = 0; i < window; ++i)
+          {
+            for (int64_t j = 0; j < window; ++j)
+            {
+              const float * c = correlation.data() + i * span + j;
+              const float top = c[0] + wx * (c[1] - c[0]);
+              const float bottom = c[span] + wx * (c[span + 1] - c[span]);
+              target[(i * window + j) * plane] = top + wy * (bottom - top);
+            }
+          }
+        }
+      }
+    }
+  });
+  return output;
 }
 
 torch::Tensor
@@ -96,6 +212,10 @@ OnDemandCorrelation::Lookup(const torch::Tensor & coordinates) const
   TORCH_CHECK(coordinates.dim() == 4 && coordinates.size(0) == m_Batch && coordinates.size(1) == 2 &&
                 coordinates.size(2) == m_Height && coordinates.size(3) == m_Width,
               "coordinates must be (N, 2, H, W) on the feature grid");
+  if (m_Fused && coordinates.device().is_cpu())
+  {
+    return FusedLookup(coordinates);
+  }
   const int64_t span = 2 * m_Radius + 2; // integer neighbours of a window of 2r+1 fractional positions
   const auto longOptions = coordinates.options().dtype(torch::kLong).requires_grad(false);
 

@@ -83,6 +83,27 @@ TEST(OnDemandCorrelation, GradientsWithRespectToTheFeaturesAgree)
   EXPECT_LT(MaximumDifference(movingA.grad(), movingB.grad()), 1e-4);
 }
 
+TEST(OnDemandCorrelation, InferenceAndAutogradPathsAgree)
+{
+  // Without autograd the lookup runs one fused pass; with features that need gradients, tensor operations.
+  torch::manual_seed(7);
+  for (int radius : { 3, 4 })
+  {
+    auto fixed = torch::randn({ 2, 24, 17, 14 });
+    auto moving = torch::randn({ 2, 24, 17, 14 });
+    auto coordinates = ShiftedCoordinates(2, 17, 14, 4.0);
+    torch::Tensor inference;
+    {
+      torch::NoGradGuard noGrad;
+      inference = OnDemandCorrelation(fixed, moving, 4, radius, 2.0e4).Lookup(coordinates);
+    }
+    auto autograd =
+      OnDemandCorrelation(fixed.clone().requires_grad_(true), moving, 4, radius, 2.0e4).Lookup(coordinates);
+    ASSERT_TRUE(autograd.requires_grad());
+    EXPECT_LT(MaximumDifference(inference, autograd.detach()), 1e-4);
+  }
+}
+
 TEST(OnDemandCorrelation, MemoryGrowsLinearly)
 {
   const auto small = OnDemandCorrelation::MemoryBytes(1, 64, 64, 128, 4, 3);
