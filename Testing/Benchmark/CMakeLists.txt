@@ -1,0 +1,42 @@
+# URAFTBenchmark: accuracy, speed and memory of U-RAFT and the classical baselines on data with exact ground truth.
+# URAFTMicroBenchmarks: Google Benchmark timings of the network's parts (when Google Benchmark is installed).
+find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc imgcodecs video)
+
+set(URAFTBenchmark_LIBRARIES
+  URAFTRegistrationLib URAFTSimulation URAFTMetrics URAFTCommon URAFTNetwork
+  opencv_core opencv_imgproc opencv_imgcodecs opencv_video)
+if(TARGET URAFTCompensation)
+  list(APPEND URAFTBenchmark_LIBRARIES URAFTCompensation)
+endif()
+uraft_add_cli_module(URAFTBenchmark
+  SOURCES uraftBenchmarkData.cxx uraftBenchmarkMethods.cxx uraftBenchmarkReport.cxx
+  LIBRARIES ${URAFTBenchmark_LIBRARIES})
+target_compile_definitions(URAFTBenchmark PRIVATE URAFT_SHARED_DATA_DIR="${URAFT_SHARED_DATA_DIR}")
+if(TARGET URAFTCompensation)
+  # Respiration rate by the compensation library's spectrum (FFT peak with interpolation).
+  target_compile_definitions(URAFTBenchmark PRIVATE URAFT_BENCHMARK_HAVE_COMPENSATION)
+endif()
+
+# Smoke test on tiny settings: the report files are written and name every selected method. No timing is checked.
+add_test(NAME URAFTBenchmarkSmoke
+  COMMAND ${CMAKE_COMMAND}
+    -DBENCHMARK=$<TARGET_FILE:URAFTBenchmark>
+    -DOUTPUT=${CMAKE_CURRENT_BINARY_DIR}/smoke
+    -P ${CMAKE_CURRENT_SOURCE_DIR}/RunBenchmarkSmokeTest.cmake)
+set_tests_properties(URAFTBenchmarkSmoke PROPERTIES LABELS "unit;benchmark" TIMEOUT 600)
+# The same on one frame of each shared recording (the data set is skipped with a message when they are absent).
+add_test(NAME URAFTBenchmarkRecordingsSmoke
+  COMMAND ${CMAKE_COMMAND}
+    -DBENCHMARK=$<TARGET_FILE:URAFTBenchmark>
+    -DOUTPUT=${CMAKE_CURRENT_BINARY_DIR}/smoke-recordings
+    -DDATASETS=recordings
+    -DMEMORY=OFF
+    "-DEXTRA=--dataDirectory;${URAFT_SHARED_DATA_DIR}"
+    -P ${CMAKE_CURRENT_SOURCE_DIR}/RunBenchmarkSmokeTest.cmake)
+set_tests_properties(URAFTBenchmarkRecordingsSmoke PROPERTIES LABELS "SharedData;benchmark" TIMEOUT 600)
+
+if(benchmark_FOUND)
+  add_executable(URAFTMicroBenchmarks URAFTMicroBenchmarks.cxx)
+  target_link_libraries(URAFTMicroBenchmarks PRIVATE URAFTNetwork benchmark::benchmark)
+  uraft_target_warnings(URAFTMicroBenchmarks)
+endif()

@@ -1,0 +1,189 @@
+<?xml version="1.0" encoding="utf-8"?>
+<executable>
+  <category>Registration.U-RAFT.Developer Tools</category>
+  <title>U-RAFT Benchmark</title>
+  <description><![CDATA[Accuracy, speed and memory of the registration methods on data with exact ground truth: simulated breathing sequences (every frame registered to frame 0) and PLUS recordings whose frames are warped by known smooth fields with speckle decorrelation and a gain change. Reports per method the mean end-point error (mm and pixels), the residual-motion reduction, the folding percentage, the respiration-rate error, the time per frame and the peak memory, as Markdown, CSV and an accuracy-versus-time plot; and the memory curve of one U-RAFT forward pass at several sizes in both correlation modes.]]></description>
+  <version>0.1.0</version>
+  <documentation-url>https://example.org/uraft/modules/URAFTBenchmark</documentation-url>
+  <license>BSD-3-Clause</license>
+  <contributor>U-RAFT project</contributor>
+  <acknowledgements><![CDATA[Baselines from ITK (demons), OpenCV (DIS, Farneback) and, where installed, elastix (B-spline).]]></acknowledgements>
+
+  <parameters>
+    <label>Output</label>
+    <description><![CDATA[Where the report goes.]]></description>
+    <directory>
+      <name>outputDirectory</name>
+      <label>Output folder</label>
+      <description><![CDATA[Folder (created if needed) receiving benchmark.md, benchmark.csv, memory.csv and accuracy-vs-time.png.]]></description>
+      <channel>output</channel>
+      <longflag>outputDirectory</longflag>
+    </directory>
+  </parameters>
+
+  <parameters>
+    <label>Methods</label>
+    <description><![CDATA[Which methods run, and their models.]]></description>
+    <string-vector>
+      <name>methods</name>
+      <label>Methods</label>
+      <description><![CDATA[Comma-separated subset of: uraftSmall (the shipped model or --model), uraftFull (needs --fullModel), demons, symmetricDemons, diffeomorphicDemons (ITK), dis (OpenCV DIS, preset medium), farneback (OpenCV), elastix (B-spline, when elastix and transformix are on PATH). Methods that cannot run are reported as not available.]]></description>
+      <longflag>methods</longflag>
+      <default>uraftSmall,uraftFull,demons,symmetricDemons,diffeomorphicDemons,dis,farneback,elastix</default>
+    </string-vector>
+    <file fileExtensions=".pt">
+      <name>model</name>
+      <label>U-RAFT small model</label>
+      <description><![CDATA[Model file of uraftSmall; empty uses the model shipped with the project.]]></description>
+      <channel>input</channel>
+      <longflag>model</longflag>
+    </file>
+    <file fileExtensions=".pt">
+      <name>fullModel</name>
+      <label>U-RAFT full model</label>
+      <description><![CDATA[Model file of uraftFull (a full-size RAFT); without it uraftFull is reported as not available.]]></description>
+      <channel>input</channel>
+      <longflag>fullModel</longflag>
+    </file>
+    <integer>
+      <name>iterations</name>
+      <label>U-RAFT iterations</label>
+      <description><![CDATA[Refinement iterations of the networks; 0 uses each model's default.]]></description>
+      <longflag>iterations</longflag>
+      <default>0</default>
+      <constraints><minimum>0</minimum><maximum>100</maximum><step>1</step></constraints>
+    </integer>
+    <boolean>
+      <name>warmStart</name>
+      <label>Warm start</label>
+      <description><![CDATA[In sequences, start each frame from the previous frame's field (U-RAFT, demons, DIS, Farneback); --warmStart=false registers every frame from zero.]]></description>
+      <longflag>warmStart</longflag>
+      <default>true</default>
+    </boolean>
+    <integer>
+      <name>threads</name>
+      <label>Threads</label>
+      <description><![CDATA[Threads of every method (ITK, LibTorch, OpenCV, elastix); 0 uses all cores.]]></description>
+      <longflag>threads</longflag>
+      <default>2</default>
+      <constraints><minimum>0</minimum><maximum>1024</maximum><step>1</step></constraints>
+    </integer>
+    <boolean>
+      <name>isolate</name>
+      <label>One process per run</label>
+      <description><![CDATA[Run each method on each data set in a child process, so that its peak memory is its own; --isolate=false runs everything in this process (peaks then only grow).]]></description>
+      <longflag>isolate</longflag>
+      <default>true</default>
+    </boolean>
+  </parameters>
+
+  <parameters>
+    <label>Data</label>
+    <description><![CDATA[Simulated sequences and recordings.]]></description>
+    <string-vector>
+      <name>datasets</name>
+      <label>Data sets</label>
+      <description><![CDATA[Comma-separated subset of: lung, liver (simulated sequences), recordings (the *.igs.mha files of --dataDirectory; skipped with a message when there are none).]]></description>
+      <longflag>datasets</longflag>
+      <default>lung,liver,recordings</default>
+    </string-vector>
+    <integer>
+      <name>frames</name>
+      <label>Simulated frames</label>
+      <description><![CDATA[Frames of each simulated sequence (frame 0 is the reference).]]></description>
+      <longflag>frames</longflag>
+      <default>40</default>
+      <constraints><minimum>2</minimum><maximum>2000</maximum><step>1</step></constraints>
+    </integer>
+    <integer>
+      <name>size</name>
+      <label>Simulated size</label>
+      <description><![CDATA[Width and height of the simulated frames, pixels.]]></description>
+      <longflag>size</longflag>
+      <default>256</default>
+      <constraints><minimum>32</minimum><maximum>2048</maximum><step>8</step></constraints>
+    </integer>
+    <double>
+      <name>spacing</name>
+      <label>Simulated spacing</label>
+      <description><![CDATA[Pixel spacing of the simulated frames, mm.]]></description>
+      <longflag>spacing</longflag>
+      <default>0.2</default>
+      <constraints><minimum>0.01</minimum><maximum>5</maximum><step>0.05</step></constraints>
+    </double>
+    <double>
+      <name>frameRate</name>
+      <label>Simulated frame rate</label>
+      <description><![CDATA[Frames per second of the simulated sequences.]]></description>
+      <longflag>frameRate</longflag>
+      <default>8</default>
+      <constraints><minimum>0.5</minimum><maximum>200</maximum><step>1</step></constraints>
+    </double>
+    <double>
+      <name>outOfPlane</name>
+      <label>Out-of-plane motion</label>
+      <description><![CDATA[Fraction of scatterers replaced at full breath (elevational motion) in the simulations.]]></description>
+      <longflag>outOfPlane</longflag>
+      <default>0.1</default>
+      <constraints><minimum>0</minimum><maximum>1</maximum><step>0.05</step></constraints>
+    </double>
+    <integer>
+      <name>seed</name>
+      <label>Seed</label>
+      <description><![CDATA[First seed: lung uses it, liver the next, the recordings' fields the ones after. The default lies in a range kept out of training.]]></description>
+      <longflag>seed</longflag>
+      <default>7001</default>
+      <constraints><minimum>0</minimum><maximum>2000000000</maximum><step>1</step></constraints>
+    </integer>
+    <directory>
+      <name>dataDirectory</name>
+      <label>Recordings folder</label>
+      <description><![CDATA[Folder of PLUS *.igs.mha recordings; empty uses the project's shared data folder.]]></description>
+      <channel>input</channel>
+      <longflag>dataDirectory</longflag>
+    </directory>
+    <integer>
+      <name>recordingFrames</name>
+      <label>Frames per recording</label>
+      <description><![CDATA[Frames taken from each recording (spread evenly over it); each gives one pair.]]></description>
+      <longflag>recordingFrames</longflag>
+      <default>8</default>
+      <constraints><minimum>1</minimum><maximum>1000</maximum><step>1</step></constraints>
+    </integer>
+    <integer>
+      <name>recordingSize</name>
+      <label>Recording size</label>
+      <description><![CDATA[Longer side of the cropped recording frames after downsampling, pixels.]]></description>
+      <longflag>recordingSize</longflag>
+      <default>256</default>
+      <constraints><minimum>32</minimum><maximum>2048</maximum><step>8</step></constraints>
+    </integer>
+    <double>
+      <name>recordingDisplacement</name>
+      <label>Recording displacement</label>
+      <description><![CDATA[Largest magnitude of the known smooth fields applied to the recordings, pixels.]]></description>
+      <longflag>recordingDisplacement</longflag>
+      <default>6</default>
+      <constraints><minimum>0</minimum><maximum>50</maximum><step>0.5</step></constraints>
+    </double>
+  </parameters>
+
+  <parameters advanced="true">
+    <label>Memory curve</label>
+    <description><![CDATA[Peak memory of one U-RAFT forward pass per correlation mode.]]></description>
+    <boolean>
+      <name>memoryCurve</name>
+      <label>Memory curve</label>
+      <description><![CDATA[Measure the peak memory and time of one forward pass of U-RAFT small (--memoryCurve=false skips it). Uses the uraftSmall model, or an untrained network of the same size when there is none: memory does not depend on the weights.]]></description>
+      <longflag>memoryCurve</longflag>
+      <default>true</default>
+    </boolean>
+    <integer-vector>
+      <name>memoryCurveSizes</name>
+      <label>Memory-curve sizes</label>
+      <description><![CDATA[Square frame sizes (pixels) of the memory curve.]]></description>
+      <longflag>memoryCurveSizes</longflag>
+      <default>256,512,1024</default>
+    </integer-vector>
+  </parameters>
+</executable>

@@ -1,0 +1,201 @@
+// Timings of U-RAFT's parts with Google Benchmark, on 2 threads: encoder, correlation (all-pairs build and lookup
+// against the on-demand lookup), one update step, and a whole frame of a sequence (reference encoded once, warm
+// start from the previous flow).
+//   URAFTMicroBenchmarks [--benchmark_filter=...]   (untrained weights: timings do not depend on them)
+
+#include "uraftCorrelationPyramid.h"
+#include "uraftFlowEstimator.h"
+#include "uraftOnDemandCorrelation.h"
+#include "uraftRAFT.h"
+#include "uraftUpdateBlock.h"
+
+#include <benchmark/benchmark.h>
+
+namespace
+{
+
+using namespace uraft;
+
+constexpr int Threads = 2;
+
+void
+Setup()
+{
+  SetNumberOfThreads(Threads);
+  torch::manual_seed(0);
+}
+
+RAFTConfiguration
+SmallConfiguration()
+{
+  return RAFTConfiguration::For(RAFTVariant::Small);
+}
+
+/** Feature encoder of U-RAFT small on one image of range(0) x range(0) pixels. */
+void
+Encoder(benchmark::State & state)
+{
+  Setup();
+  const auto size = state.range(0);
+  RAFT network(SmallConfiguration());
+  network->eval();
+  torch::InferenceMode inference;
+  const auto image = torch::randn({ 1, 1, size, size });
+  for (auto _ : state)
+  {
+    benchmark::DoNotOptimize(network->EncodeMoving(image));
+  }
+}
+
+/** The reference's encoding (feature and context encoders), computed once per sequence. */
+void
+EncodeReference(benchmark::State & state)
+{
+  Setup();
+  const auto size = state.range(0);
+  RAFT network(SmallConfiguration());
+  network->eval();
+  torch::InferenceMode inference;
+  const auto image = torch::randn({ 1, 1, size, size });
+  for (auto _ : state)
+  {
+    auto encoding = network->EncodeFixed(image);
+    benchmark::DoNotOptimize(encoding.features);
+  }
+}
+
+/** All-pairs correlation: building the 4-level volume and one lookup, feature maps for range(0)-pixel frames. */
+void
+CorrelationAllPairs(benchmark::State & state)
+{
+  Setup();
+  const auto cells = state.range(0) / 8;
+  const auto configuration = SmallConfiguration();
+  torch::InferenceMode inference;
+  const auto fixed = torch::randn({ 1, configuration.featureDimension, cells, cells });
+  const auto moving = torch::randn({ 1, configuration.featureDimension, cells, cells });
+  const auto coordinates = CoordinateGrid(1, cells, cells, fixed.options()) + torch::randn({ 1, 2, cells, cells });
+  for (auto _ : state)
+  {
+    const CorrelationPyramid pyramid(fixed, moving, configuration.correlationLevels, configuration.correlationRadius);
+    benchmark::DoNotOptimize(pyramid.Lookup(coordinates));
+  }
+}
+
+/** All-pairs lookup alone (the per-iteration cost once the volume exists). */
+void
+CorrelationAllPairsLookup(benchmark::State & state)
+{
+  Setup();
+  const auto cells = state.range(0) / 8;
+  const auto configuration = SmallConfiguration();
+  torch::InferenceMode inference;
+  const auto fixed = torch::randn({ 1, configuration.featureDimension, cells, cells });
+  const auto moving = torch::randn({ 1, configuration.featureDimension, cells, cells });
+  const auto coordinates = CoordinateGrid(1, cells, cells, fixed.options()) + torch::randn({ 1, 2, cells, cells });
+  const CorrelationPyramid pyramid(fixed, moving, configuration.correlationLevels, configuration.correlationRadius);
+  for (auto _ : state)
+  {
+    benchmark::DoNotOptimize(pyramid.Lookup(coordinates));
+  }
+}
+
+/** On-demand correlation: pooling the moving features and one lookup (paid at every iteration). */
+void
+CorrelationOnDemand(benchmark::State & state)
+{
+  Setup();
+  const auto cells = state.range(0) / 8;
+  const auto configuration = SmallConfiguration();
+  torch::InferenceMode inference;
+  const auto fixed = torch::randn({ 1, configuration.featureDimension, cells, cells });
+  const auto moving = torch::randn({ 1, configuration.featureDimension, cells, cells });
+  const auto coordinates = CoordinateGrid(1, cells, cells, fixed.options()) + torch::randn({ 1, 2, cells, cells });
+  for (auto _ : state)
+  {
+    const OnDemandCorrelation correlation(fixed, moving, configuration.correlationLevels, configuration.correlationRadius);
+    benchmark::DoNotOptimize(correlation.Lookup(coordinates));
+  }
+}
+
+/** One step of the update operator (motion encoder, ConvGRU, flow head) on a range(0)-pixel frame's grid. */
+void
+UpdateStepSmall(benchmark::State & state)
+{
+  Setup();
+  const auto cells = state.range(0) / 8;
+  const auto configuration = SmallConfiguration();
+  UpdateBlock block(configuration);
+  block->eval();
+  torch::InferenceMode inference;
+  const auto hidden = torch::tanh(torch::randn({ 1, configuration.hiddenDimension, cells, cells }));
+  const auto context = torch::relu(torch::randn({ 1, configuration.contextDimension, cells, cells }));
+  const auto correlation = torch::randn({ 1, configuration.CorrelationChannels(), cells, cells });
+  const auto flow = torch::randn({ 1, 2, cells, cells });
+  for (auto _ : state)
+  {
+    benchmark::DoNotOptimize(block(hidden, context, correlation, flow));
+  }
+}
+
+/** A whole frame of a sequence at range(0) pixels: FlowEstimator::EstimateToReference with the reference encoded
+ *  once (SetReference) and the previous flow as warm start; range(1) selects the correlation mode. */
+void
+WholeFrame(benchmark::State & state)
+{
+  Setup();
+  const auto size = state.range(0);
+  const auto mode = static_cast<CorrelationMode>(state.range(1));
+  Model model;
+  model.network = RAFT(SmallConfiguration());
+  model.metadata.iterations = 12;
+  FlowEstimator estimator(model);
+  estimator.SetCorrelationMode(mode);
+  const auto reference = torch::rand({ size, size }) * 255;
+  const auto moving = torch::roll(reference, { 2, 1 }, { 0, 1 });
+  estimator.SetReference(reference);
+  auto flow = estimator.EstimateToReference(moving);
+  for (auto _ : state)
+  {
+    flow = estimator.EstimateToReference(moving, flow);
+    benchmark::DoNotOptimize(flow);
+  }
+  state.SetLabel(ToString(mode));
+  state.counters["frames/s"] = benchmark::Counter(static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
+}
+
+/** The same frame without reuse: both images encoded and no warm start (FlowEstimator::Estimate). */
+void
+WholeFrameCold(benchmark::State & state)
+{
+  Setup();
+  const auto size = state.range(0);
+  Model model;
+  model.network = RAFT(SmallConfiguration());
+  model.metadata.iterations = 12;
+  FlowEstimator estimator(model);
+  const auto reference = torch::rand({ size, size }) * 255;
+  const auto moving = torch::roll(reference, { 2, 1 }, { 0, 1 });
+  for (auto _ : state)
+  {
+    benchmark::DoNotOptimize(estimator.Estimate(reference, moving));
+  }
+  state.counters["frames/s"] = benchmark::Counter(static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
+}
+
+} // namespace
+
+BENCHMARK(Encoder)->Arg(256)->Unit(benchmark::kMillisecond);
+BENCHMARK(EncodeReference)->Arg(256)->Unit(benchmark::kMillisecond);
+BENCHMARK(CorrelationAllPairs)->Arg(256)->Arg(512)->Unit(benchmark::kMillisecond);
+BENCHMARK(CorrelationAllPairsLookup)->Arg(256)->Arg(512)->Unit(benchmark::kMillisecond);
+BENCHMARK(CorrelationOnDemand)->Arg(256)->Arg(512)->Unit(benchmark::kMillisecond);
+BENCHMARK(UpdateStepSmall)->Arg(256)->Unit(benchmark::kMillisecond);
+BENCHMARK(WholeFrame)
+  ->Args({ 256, static_cast<int64_t>(CorrelationMode::AllPairs) })
+  ->Args({ 256, static_cast<int64_t>(CorrelationMode::OnDemand) })
+  ->Unit(benchmark::kMillisecond)
+  ->UseRealTime();
+BENCHMARK(WholeFrameCold)->Arg(256)->Unit(benchmark::kMillisecond)->UseRealTime();
+
+BENCHMARK_MAIN();

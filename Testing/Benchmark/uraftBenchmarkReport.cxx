@@ -1,0 +1,527 @@
+#include "uraftBenchmarkReport.h"
+
+#include "uraftBenchmarkMethods.h"
+
+#include <opencv2/core.hpp>
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
+
+#include <algorithm>
+#include <fstream>
+#include <iomanip>
+#include <iterator>
+#include <sstream>
+#include <stdexcept>
+
+namespace uraft::benchmark
+{
+namespace
+{
+
+std::string
+Number(double value, int decimals)
+{
+  if (!std::isfinite(value))
+  {
+    return "";
+  }
+  std::ostringstream text;
+  text << std::fixed << std::setprecision(decimals) << value;
+  return text.str();
+}
+
+/** Markdown cell: the number, or a dash when not measured. */
+std::string
+Cell(double value, int decimals)
+{
+  const auto text = Number(value, decimals);
+  return text.empty() ? "–" : text;
+}
+
+double
+ParseNumber(const std::string & text)
+{
+  if (text.empty() || text == "nan")
+  {
+    return NotMeasured;
+  }
+  return std::stod(text);
+}
+
+std::string
+Serialized(double value)
+{
+  if (!std::isfinite(value))
+  {
+    return "nan";
+  }
+  std::ostringstream text;
+  text << std::setprecision(10) << value;
+  return text.str();
+}
+
+std::map<std::string, std::string>
+ParseLines(const std::string & text)
+{
+  std::map<std::string, std::string> values;
+  std::istringstream lines(text);
+  std::string line;
+  while (std::getline(lines, line))
+  {
+    const auto equals = line.find('=');
+    if (equals != std::string::npos)
+    {
+      values[line.substr(0, equals)] = line.substr(equals + 1);
+    }
+  }
+  return values;
+}
+
+std::string
+OneLine(std::string text)
+{
+  std::replace(text.begin(), text.end(), '\n', ' ');
+  return text;
+}
+
+double
+MeanOf(const std::vector<Result> & results, double Result::*member)
+{
+  double sum = 0.0;
+  int count = 0;
+  for (const auto & result : results)
+  {
+    if (std::isfinite(result.*member))
+    {
+      sum += result.*member;
+      ++count;
+    }
+  }
+  return count > 0 ? sum / count : NotMeasured;
+}
+
+std::string
+CSVField(const std::string & text)
+{
+  if (text.find_first_of(",\"\n") == std::string::npos)
+  {
+    return text;
+  }
+  std::string quoted = "\"";
+  for (char c : text)
+  {
+    quoted += c == '"' ? std::string("\"\"") : std::string(1, c);
+  }
+  return quoted + "\"";
+}
+
+void
+WriteText(const std::string & text, const std::filesystem::path & path)
+{
+  std::ofstream file(path);
+  file << text;
+  if (!file)
+  {
+    throw std::runtime_error("cannot write " + path.string());
+  }
+}
+
+} // namespace
+
+std::string
+Result::Serialize() const
+{
+  std::ostringstream text;
+  text << "method=" << method << "\ndataset=" << dataset << "\nsource=" << source << "\nstatus=" << OneLine(status)
+       << "\nframes=" << frames << "\nendPointErrorMm=" << Serialized(endPointErrorMm)
+       << "\nendPointErrorPixels=" << Serialized(endPointErrorPixels) << "\ntrueMotionMm=" << Serialized(trueMotionMm)
+       << "\nresidualReduction=" << Serialized(residualReduction) << "\nfolding=" << Serialized(folding)
+       << "\nrespirationRate=" << Serialized(respirationRate)
+       << "\ntrueRespirationRate=" << Serialized(trueRespirationRate)
+       << "\nrespirationRateError=" << Serialized(respirationRateError)
+       << "\nmillisecondsPerFrame=" << Serialized(millisecondsPerFrame)
+       << "\nframesPerSecond=" << Serialized(framesPerSecond) << "\npeakMemoryMB=" << Serialized(peakMemoryMB) << "\n";
+  return text.str();
+}
+
+Result
+Result::Deserialize(const std::string & text)
+{
+  auto values = ParseLines(text);
+  Result result;
+  result.method = values["method"];
+  result.dataset = values["dataset"];
+  result.source = values["source"];
+  result.status = values.count("status") ? values["status"] : "failed: no result";
+  result.frames = values["frames"].empty() ? 0 : std::stoul(values["frames"]);
+  result.endPointErrorMm = ParseNumber(values["endPointErrorMm"]);
+  result.endPointErrorPixels = ParseNumber(values["endPointErrorPixels"]);
+  result.trueMotionMm = ParseNumber(values["trueMotionMm"]);
+  result.residualReduction = ParseNumber(values["residualReduction"]);
+  result.folding = ParseNumber(values["folding"]);
+  result.respirationRate = ParseNumber(values["respirationRate"]);
+  result.trueRespirationRate = ParseNumber(values["trueRespirationRate"]);
+  result.respirationRateError = ParseNumber(values["respirationRateError"]);
+  result.millisecondsPerFrame = ParseNumber(values["millisecondsPerFrame"]);
+  result.framesPerSecond = ParseNumber(values["framesPerSecond"]);
+  result.peakMemoryMB = ParseNumber(values["peakMemoryMB"]);
+  return result;
+}
+
+std::string
+MemoryPoint::Serialize() const
+{
+  std::ostringstream text;
+  text << "size=" << size << "\nmode=" << mode << "\nstatus=" << OneLine(status)
+       << "\npeakMemoryMB=" << Serialized(peakMemoryMB) << "\nmilliseconds=" << Serialized(milliseconds)
+       << "\ncorrelationEstimateMB=" << Serialized(correlationEstimateMB) << "\n";
+  return text.str();
+}
+
+MemoryPoint
+MemoryPoint::Deserialize(const std::string & text)
+{
+  auto values = ParseLines(text);
+  MemoryPoint point;
+  point.size = values["size"].empty() ? 0 : std::stoi(values["size"]);
+  point.mode = values["mode"];
+  point.status = values.count("status") ? values["status"] : "failed: no result";
+  point.peakMemoryMB = ParseNumber(values["peakMemoryMB"]);
+  point.milliseconds = ParseNumber(values["milliseconds"]);
+  point.correlationEstimateMB = ParseNumber(values["correlationEstimateMB"]);
+  return point;
+}
+
+Result
+Summarize(const std::string & method, const std::vector<Result> & perDataset)
+{
+  Result summary;
+  summary.method = method;
+  summary.dataset = "all";
+  std::vector<Result> measured;
+  for (const auto & result : perDataset)
+  {
+    if (result.method == method && result.dataset != "all")
+    {
+      if (result.status == "ok")
+      {
+        measured.push_back(result);
+      }
+      else if (summary.status == "ok")
+      {
+        summary.status = result.status; // the first problem, when nothing was measured
+      }
+    }
+  }
+  if (measured.empty())
+  {
+    if (summary.status == "ok")
+    {
+      summary.status = "no data";
+    }
+    return summary;
+  }
+  summary.status = "ok";
+  // Millimetres only where the spacing is calibrated: the simulations (recordings carry their files' units).
+  std::vector<Result> simulated;
+  std::copy_if(measured.begin(), measured.end(), std::back_inserter(simulated),
+               [](const Result & r) { return r.source == "simulated"; });
+  summary.endPointErrorMm = MeanOf(simulated.empty() ? measured : simulated, &Result::endPointErrorMm);
+  summary.endPointErrorPixels = MeanOf(measured, &Result::endPointErrorPixels);
+  summary.trueMotionMm = MeanOf(measured, &Result::trueMotionMm);
+  summary.residualReduction = MeanOf(measured, &Result::residualReduction);
+  summary.folding = MeanOf(measured, &Result::folding);
+  summary.respirationRateError = MeanOf(measured, &Result::respirationRateError);
+  double milliseconds = 0.0;
+  for (const auto & result : measured)
+  {
+    summary.frames += result.frames;
+    milliseconds += result.millisecondsPerFrame * static_cast<double>(result.frames);
+    if (std::isfinite(result.peakMemoryMB))
+    {
+      summary.peakMemoryMB = std::isfinite(summary.peakMemoryMB) ? std::max(summary.peakMemoryMB, result.peakMemoryMB)
+                                                                 : result.peakMemoryMB;
+    }
+  }
+  if (summary.frames > 0)
+  {
+    summary.millisecondsPerFrame = milliseconds / static_cast<double>(summary.frames);
+    summary.framesPerSecond = 1000.0 / summary.millisecondsPerFrame;
+  }
+  return summary;
+}
+
+void
+WriteCSV(const std::vector<Result> & results, const std::filesystem::path & path)
+{
+  std::ostringstream csv;
+  csv << "method,label,dataset,source,status,frames,epe_mm,epe_px,true_motion_mm,residual_reduction_percent,"
+         "folding_percent,respiration_rate_bpm,true_respiration_rate_bpm,respiration_rate_error_bpm,ms_per_frame,"
+         "frames_per_second,peak_memory_mb\n";
+  for (const auto & r : results)
+  {
+    csv << r.method << ',' << CSVField(MethodLabel(r.method)) << ',' << CSVField(r.dataset) << ',' << r.source << ','
+        << CSVField(r.status) << ',' << r.frames << ',' << Number(r.endPointErrorMm, 4) << ','
+        << Number(r.endPointErrorPixels, 3) << ',' << Number(r.trueMotionMm, 4) << ','
+        << Number(r.residualReduction, 2) << ',' << Number(r.folding, 3) << ',' << Number(r.respirationRate, 2) << ','
+        << Number(r.trueRespirationRate, 2) << ',' << Number(r.respirationRateError, 2) << ','
+        << Number(r.millisecondsPerFrame, 2) << ',' << Number(r.framesPerSecond, 2) << ','
+        << Number(r.peakMemoryMB, 1) << '\n';
+  }
+  WriteText(csv.str(), path);
+}
+
+void
+WriteMemoryCSV(const std::vector<MemoryPoint> & points, const std::filesystem::path & path)
+{
+  std::ostringstream csv;
+  csv << "size_px,correlation_mode,status,peak_memory_mb,ms_per_forward,correlation_estimate_mb\n";
+  for (const auto & p : points)
+  {
+    csv << p.size << ',' << p.mode << ',' << CSVField(p.status) << ',' << Number(p.peakMemoryMB, 1) << ','
+        << Number(p.milliseconds, 1) << ',' << Number(p.correlationEstimateMB, 1) << '\n';
+  }
+  WriteText(csv.str(), path);
+}
+
+std::string
+MarkdownReport(const std::vector<Result> & results, const std::vector<MemoryPoint> & memory,
+               const ReportContext & context)
+{
+  std::ostringstream md;
+  md << "# U-RAFT benchmark\n\n";
+  for (const auto & line : context.settings)
+  {
+    md << "- " << line << "\n";
+  }
+  md << "\n## Data\n\n";
+  for (const auto & line : context.datasets)
+  {
+    md << "- " << line << "\n";
+  }
+
+  auto table = [&](const std::string & dataset, bool withRate) {
+    md << "| Method | EPE (mm) | EPE (px) | Residual-motion reduction (%) | Folding (%) |"
+       << (withRate ? " Rate (bpm) | Rate error (bpm) |" : "") << " ms/frame | frames/s | Peak memory (MB) | Status |\n";
+    md << "|---|---:|---:|---:|---:|" << (withRate ? "---:|---:|" : "") << "---:|---:|---:|---|\n";
+    for (const auto & r : results)
+    {
+      if (r.dataset != dataset)
+      {
+        continue;
+      }
+      md << "| " << MethodLabel(r.method) << " | " << Cell(r.endPointErrorMm, 3) << " | "
+         << Cell(r.endPointErrorPixels, 2) << " | " << Cell(r.residualReduction, 1) << " | " << Cell(r.folding, 2)
+         << " | ";
+      if (withRate)
+      {
+        md << Cell(dataset == "all" ? NotMeasured : r.respirationRate, 1) << " | " << Cell(r.respirationRateError, 1)
+           << " | ";
+      }
+      md << Cell(r.millisecondsPerFrame, 1) << " | " << Cell(r.framesPerSecond, 1) << " | "
+         << Cell(r.peakMemoryMB, 0) << " | " << r.status << " |\n";
+    }
+    md << "\n";
+  };
+
+  md << "\n## Summary (mean over the data sets; EPE in mm over the simulated ones)\n\n";
+  table("all", true);
+
+  std::vector<std::pair<std::string, std::string>> datasets; // name, source, in order of appearance
+  for (const auto & r : results)
+  {
+    if (r.dataset != "all" && r.status == "ok" &&
+        std::none_of(datasets.begin(), datasets.end(), [&](const auto & d) { return d.first == r.dataset; }))
+    {
+      datasets.emplace_back(r.dataset, r.source);
+    }
+  }
+  for (const auto & [name, source] : datasets)
+  {
+    double trueMotion = NotMeasured, trueRate = NotMeasured;
+    for (const auto & r : results)
+    {
+      if (r.dataset == name && r.status == "ok")
+      {
+        trueMotion = r.trueMotionMm;
+        trueRate = r.trueRespirationRate;
+        break;
+      }
+    }
+    md << "## " << name << " (" << source << ")\n\nMean true motion " << Cell(trueMotion, 3) << " mm";
+    if (std::isfinite(trueRate))
+    {
+      md << "; true respiration rate " << Cell(trueRate, 2) << " breaths/min";
+    }
+    md << ".\n\n";
+    table(name, source == "simulated");
+  }
+
+  if (!memory.empty())
+  {
+    md << "## Memory curve of U-RAFT small (one forward pass)\n\n" << context.memoryCurveModel << "\n\n";
+    md << "| Frame (px) | Correlation | Peak memory (MB) | Time (ms) | Correlation estimate (MB) | Status |\n";
+    md << "|---:|---|---:|---:|---:|---|\n";
+    for (const auto & p : memory)
+    {
+      md << "| " << p.size << "x" << p.size << " | " << p.mode << " | " << Cell(p.peakMemoryMB, 0) << " | "
+         << Cell(p.milliseconds, 0) << " | " << Cell(p.correlationEstimateMB, 2) << " | " << p.status << " |\n";
+    }
+    md << "\n";
+  }
+
+  if (!context.notes.empty())
+  {
+    md << "## Methods\n\n";
+    for (const auto & method : KnownMethods())
+    {
+      if (auto note = context.notes.find(method.key); note != context.notes.end())
+      {
+        md << "- " << method.label << ": " << note->second << "\n";
+      }
+    }
+    md << "\n";
+  }
+  md << "## Definitions\n\n"
+     << "- EPE: mean over the evaluated pixels (all but a border of 1/16 of the side) of ||u_est - u_true||, in mm "
+        "and in pixels, averaged over the frames. The recordings' spacing is that of their files (uncalibrated "
+        "PLUS video: 1 unit per original pixel), so the summary's mm average only the simulated sequences; the "
+        "pixels compare across all data sets.\n"
+     << "- Residual-motion reduction: 100 (1 - mean ||u_true - u_est|| / mean ||u_true||); 0 is no registration, "
+        "100 is perfect.\n"
+     << "- Folding: percentage of pixels where the Jacobian determinant of x -> x + u(x) is not positive.\n"
+     << "- Respiration rate (simulated sequences): FFT peak, refined by interpolation, of the spatial-mean axial "
+        "displacement over time; error against the simulation's true rate.\n"
+     << "- Time: wall-clock registration time per frame (the metrics excluded, one untimed warm-up registration "
+        "first); U-RAFT encodes a sequence's reference once and starts each frame from the previous field.\n"
+     << "- Peak memory: resident-memory high-water mark (VmHWM) of the run's own process above its resident size "
+        "before the first registration (the data and the loaded model are not counted).\n";
+  return md.str();
+}
+
+void
+WriteAccuracyTimePlot(const std::vector<Result> & summaries, const std::filesystem::path & path)
+{
+  std::vector<const Result *> points;
+  for (const auto & r : summaries)
+  {
+    if (r.status == "ok" && std::isfinite(r.millisecondsPerFrame) && r.millisecondsPerFrame > 0.0 &&
+        std::isfinite(r.endPointErrorPixels))
+    {
+      points.push_back(&r);
+    }
+  }
+  const int width = 900, height = 620;
+  const int left = 90, right = 260, top = 60, bottom = 80;
+  cv::Mat image(height, width, CV_8UC3, cv::Scalar(255, 255, 255));
+  const cv::Rect plot(left, top, width - left - right, height - top - bottom);
+
+  // Axes: time on a log scale spanning whole decades, EPE from 0 to a rounded maximum.
+  double tMin = 1.0, tMax = 1000.0, eMax = 1.0;
+  if (!points.empty())
+  {
+    tMin = 1e300;
+    tMax = 0.0;
+    eMax = 0.0;
+    for (const auto * p : points)
+    {
+      tMin = std::min(tMin, p->millisecondsPerFrame);
+      tMax = std::max(tMax, p->millisecondsPerFrame);
+      eMax = std::max(eMax, p->endPointErrorPixels);
+    }
+  }
+  // A margin of a sixth of a decade keeps the markers off the frame.
+  double decadeLow = std::floor(std::log10(tMin) - 0.17), decadeHigh = std::ceil(std::log10(tMax) + 0.17);
+  if (decadeHigh <= decadeLow)
+  {
+    decadeHigh = decadeLow + 1.0;
+  }
+  const double step = eMax <= 0.5 ? 0.1 : eMax <= 1.0 ? 0.2 : eMax <= 2.5 ? 0.5 : eMax <= 5.0 ? 1.0 : eMax <= 10 ? 2.0 : 5.0;
+  eMax = std::max(step, std::ceil(eMax * 1.1 / step) * step);
+  auto toX = [&](double t) {
+    return plot.x + static_cast<int>((std::log10(t) - decadeLow) / (decadeHigh - decadeLow) * plot.width);
+  };
+  auto toY = [&](double e) { return plot.y + plot.height - static_cast<int>(e / eMax * plot.height); };
+
+  const cv::Scalar black(0, 0, 0), grey(215, 215, 215);
+  const auto font = cv::FONT_HERSHEY_SIMPLEX;
+  for (double decade = decadeLow; decade <= decadeHigh + 1e-9; decade += 1.0)
+  {
+    for (int k = 1; k < 10 && decade + std::log10(k) <= decadeHigh + 1e-9; ++k)
+    {
+      const int x = toX(std::pow(10.0, decade) * k);
+      cv::line(image, { x, plot.y }, { x, plot.y + plot.height }, k == 1 ? grey : cv::Scalar(240, 240, 240), 1);
+    }
+    const int x = toX(std::pow(10.0, decade));
+    std::ostringstream label;
+    label << std::pow(10.0, decade);
+    cv::line(image, { x, plot.y + plot.height }, { x, plot.y + plot.height + 6 }, black, 1);
+    int baseline = 0;
+    const auto size = cv::getTextSize(label.str(), font, 0.5, 1, &baseline);
+    cv::putText(image, label.str(), { x - size.width / 2, plot.y + plot.height + 24 }, font, 0.5, black, 1, cv::LINE_AA);
+  }
+  for (double e = 0.0; e <= eMax + 1e-9; e += step)
+  {
+    const int y = toY(e);
+    cv::line(image, { plot.x, y }, { plot.x + plot.width, y }, grey, 1);
+    cv::line(image, { plot.x - 6, y }, { plot.x, y }, black, 1);
+    std::ostringstream label;
+    label << std::setprecision(3) << e;
+    int baseline = 0;
+    const auto size = cv::getTextSize(label.str(), font, 0.5, 1, &baseline);
+    cv::putText(image, label.str(), { plot.x - 10 - size.width, y + 5 }, font, 0.5, black, 1, cv::LINE_AA);
+  }
+  cv::rectangle(image, plot, black, 1);
+  cv::putText(image, "Accuracy versus time per frame", { left, 35 }, font, 0.75, black, 2, cv::LINE_AA);
+  cv::putText(image, "time per frame (ms, log scale)", { plot.x + plot.width / 2 - 130, height - 25 }, font, 0.6,
+              black, 1, cv::LINE_AA);
+  // Vertical y-axis label: drawn on its own canvas and rotated.
+  {
+    const std::string label = "mean end-point error (px)";
+    int baseline = 0;
+    const auto size = cv::getTextSize(label, font, 0.6, 1, &baseline);
+    cv::Mat text(size.height + baseline + 4, size.width + 4, CV_8UC3, cv::Scalar(255, 255, 255));
+    cv::putText(text, label, { 2, size.height + 2 }, font, 0.6, black, 1, cv::LINE_AA);
+    cv::Mat rotated;
+    cv::rotate(text, rotated, cv::ROTATE_90_COUNTERCLOCKWISE);
+    const int y = std::max(0, plot.y + plot.height / 2 - rotated.rows / 2);
+    if (y + rotated.rows <= image.rows)
+    {
+      rotated.copyTo(image(cv::Rect(12, y, rotated.cols, rotated.rows)));
+    }
+  }
+
+  const std::vector<cv::Scalar> colours{ { 40, 40, 220 },  { 20, 120, 230 }, { 60, 160, 60 },  { 30, 110, 30 },
+                                         { 140, 200, 90 }, { 200, 90, 30 },  { 160, 40, 160 }, { 100, 100, 100 } };
+  const std::vector<int> markers{ cv::MARKER_DIAMOND, cv::MARKER_DIAMOND, cv::MARKER_SQUARE,   cv::MARKER_SQUARE,
+                                  cv::MARKER_SQUARE,  cv::MARKER_TRIANGLE_UP, cv::MARKER_TRIANGLE_DOWN, cv::MARKER_STAR };
+  int legend = top + 10;
+  for (const auto * p : points)
+  {
+    size_t index = 0;
+    const auto & known = KnownMethods();
+    while (index < known.size() && known[index].key != p->method)
+    {
+      ++index;
+    }
+    const auto colour = colours[index % colours.size()];
+    const auto marker = markers[index % markers.size()];
+    const cv::Point centre(toX(p->millisecondsPerFrame), toY(p->endPointErrorPixels));
+    cv::drawMarker(image, centre, colour, marker, 16, 3, cv::LINE_AA);
+    cv::drawMarker(image, { plot.x + plot.width + 25, legend }, colour, marker, 14, 3, cv::LINE_AA);
+    cv::putText(image, MethodLabel(p->method), { plot.x + plot.width + 42, legend + 5 }, font, 0.48, black, 1,
+                cv::LINE_AA);
+    legend += 26;
+  }
+  if (points.empty())
+  {
+    cv::putText(image, "no method measured", { plot.x + 40, plot.y + plot.height / 2 }, font, 0.7, black, 1,
+                cv::LINE_AA);
+  }
+  if (!cv::imwrite(path.string(), image))
+  {
+    throw std::runtime_error("cannot write " + path.string());
+  }
+}
+
+} // namespace uraft::benchmark
