@@ -92,6 +92,10 @@ void CheckOutputs(const Arguments & arguments, const std::optional<std::string> 
       {
         CheckWritable(path / ".uraft-write-check");
       }
+      else if (parameter->tag == "directory" && std::filesystem::exists(path))
+      {
+        throw std::runtime_error("cannot write " + path.string() + ": it is a file, not a folder");
+      }
       else
       {
         CheckWritable(path);

@@ -29,6 +29,11 @@ void WriteDisplacementField(const DisplacementFieldType * field, const std::file
  *  moving image itself when the grids already agree. */
 ImageType::Pointer ResampleOntoGrid(const ImageType * moving, const ImageType * fixed);
 
+/** The image itself when every pixel is finite, else a copy whose NaN and infinite pixels hold the smallest finite
+ *  value (zero if there is none): the background, as the network's intensity normalisation treats them. Demons
+ *  forces, warping and metrics would otherwise spread NaN over their results. */
+ImageType::Pointer WithFinitePixels(const ImageType * image);
+
 /** True if both images share size, spacing, origin and direction (to a small tolerance). */
 bool SameGrid(const itk::ImageBase<ImageDimension> * a, const itk::ImageBase<ImageDimension> * b);
 

@@ -23,6 +23,8 @@
 #include <cmath>
 #include <cstdlib>
 #include <fstream>
+#include <iostream>
+#include <limits>
 #include <sstream>
 #include <stdexcept>
 #include <string>
@@ -58,6 +60,9 @@ bool HasSuffix(const fs::path & path, std::initializer_list<const char *> suffix
 
 bool IsEightBitFormat(const fs::path & path) { return HasSuffix(path, { ".png", ".jpg", ".jpeg" }); }
 bool IsTransformFormat(const fs::path & path) { return HasSuffix(path, { ".h5", ".hdf5" }); }
+/** `.slicer.nrrd`/`.slicer.mha`: a 3-D single-slice image of 3-D vectors (z = 0), which Slicer loads as a grid
+ *  transform. */
+bool IsSlicerFieldFormat(const fs::path & path) { return HasSuffix(path, { ".slicer.nrrd", ".slicer.mha" }); }
 
 /** The text of an exception on one line, without ITK's "ITK ERROR: Class(0x...): " prefix. */
 std::string OneLine(const std::exception & e)
@@ -98,6 +103,40 @@ std::string OneLine(const std::exception & e)
 {
   throw std::runtime_error(path.string() + ": " + what);
 }
+
+/** ITK's readers (MetaIO, GDCM) print what they dislike on std::cerr, several lines of it, before they throw
+ *  or carry on; while a file is read that text is kept here instead, so that a module's error stays one line.
+ *  Its first line is often the better reason. */
+class ConsoleCapture
+{
+public:
+  ConsoleCapture()
+    : m_Previous(std::cerr.rdbuf(m_Text.rdbuf()))
+  {}
+  ~ConsoleCapture() { std::cerr.rdbuf(m_Previous); }
+  ConsoleCapture(const ConsoleCapture &) = delete;
+  ConsoleCapture & operator=(const ConsoleCapture &) = delete;
+  /** The first line printed, trimmed, or `otherwise`. */
+  std::string Reason(const std::string & otherwise) const
+  {
+    const std::string text = m_Text.str();
+    const auto start = text.find_first_not_of(" \t\r\n");
+    if (start == std::string::npos)
+    {
+      return otherwise;
+    }
+    std::string line = text.substr(start, text.find_first_of("\r\n", start) - start);
+    while (!line.empty() && (line.back() == '.' || line.back() == ' '))
+    {
+      line.pop_back();
+    }
+    return line.empty() ? otherwise : line;
+  }
+
+private:
+  std::ostringstream m_Text;
+  std::streambuf * m_Previous;
+};
 
 /** MetaIO reports a short pixel block on the console and carries on; catch it here instead. */
 void CheckMetaImageComplete(const fs::path & path, itk::ImageIOBase * io)
@@ -172,6 +211,7 @@ itk::ImageIOBase::Pointer InspectImage(const fs::path & path)
   {
     Fail(path, "is a folder, not an image file");
   }
+  ConsoleCapture console;
   itk::ImageIOBase::Pointer io =
     itk::ImageIOFactory::CreateImageIO(path.string().c_str(), itk::ImageIOFactory::IOFileModeEnum::ReadMode);
   if (!io)
@@ -185,7 +225,7 @@ itk::ImageIOBase::Pointer InspectImage(const fs::path & path)
   }
   catch (const std::exception & e)
   {
-    Fail(path, "cannot read the image header: " + OneLine(e));
+    Fail(path, "cannot read the image header: " + console.Reason(OneLine(e)));
   }
   const unsigned int dimensions = io->GetNumberOfDimensions();
   if (dimensions < 2)
@@ -212,6 +252,7 @@ template <typename TPixel>
 typename itk::Image<TPixel, ImageDimension>::Pointer ReadAs2D(const fs::path & path, unsigned int fileDimensions)
 {
   using Image2D = itk::Image<TPixel, ImageDimension>;
+  ConsoleCapture console;
   try
   {
     if (fileDimensions == 2)
@@ -240,7 +281,7 @@ typename itk::Image<TPixel, ImageDimension>::Pointer ReadAs2D(const fs::path & p
   }
   catch (const std::exception & e)
   {
-    Fail(path, "cannot read the image: " + OneLine(e));
+    Fail(path, "cannot read the image: " + console.Reason(OneLine(e)));
   }
 }
 
@@ -270,6 +311,15 @@ double Tolerance(const itk::ImageBase<ImageDimension> * image)
 }
 
 } // namespace
+
+namespace detail
+{
+/** The completeness check of ReadImage, for the sequences ReadSequence reads through MetaIO. */
+void CheckMetaImageDataComplete(const fs::path & path, itk::ImageIOBase * io)
+{
+  CheckMetaImageComplete(path, io);
+}
+} // namespace detail
 
 ImageType::Pointer ReadImage(const fs::path & path)
 {
@@ -404,6 +454,43 @@ void WriteDisplacementField(const DisplacementFieldType * field, const fs::path 
   {
     throw std::invalid_argument("WriteDisplacementField: no field to write to " + path.string());
   }
+  if (IsSlicerFieldFormat(path))
+  {
+    using Field3Type = itk::Image<itk::Vector<float, 3>, 3>;
+    auto field3 = Field3Type::New();
+    const auto size2 = field->GetBufferedRegion().GetSize();
+    Field3Type::SizeType size = { { size2[0], size2[1], 1 } };
+    field3->SetRegions(size);
+    Field3Type::SpacingType spacing;
+    Field3Type::PointType origin;
+    Field3Type::DirectionType direction;
+    direction.SetIdentity();
+    for (unsigned int i = 0; i < 2; ++i)
+    {
+      spacing[i] = field->GetSpacing()[i];
+      origin[i] = field->GetOrigin()[i];
+      for (unsigned int j = 0; j < 2; ++j)
+      {
+        direction[i][j] = field->GetDirection()[i][j];
+      }
+    }
+    spacing[2] = 1.0;
+    origin[2] = 0.0;
+    field3->SetSpacing(spacing);
+    field3->SetOrigin(origin);
+    field3->SetDirection(direction);
+    field3->Allocate();
+    const VectorType * in = field->GetBufferPointer();
+    itk::Vector<float, 3> * out = field3->GetBufferPointer();
+    for (std::size_t i = 0; i < field->GetBufferedRegion().GetNumberOfPixels(); ++i)
+    {
+      out[i][0] = in[i][0];
+      out[i][1] = in[i][1];
+      out[i][2] = 0.0f;
+    }
+    WriteWithITK(field3.GetPointer(), path);
+    return;
+  }
   if (!IsTransformFormat(path))
   {
     WriteWithITK(field, path);
@@ -438,6 +525,48 @@ void WriteDisplacementField(const DisplacementFieldType * field, const fs::path 
   }
   output.Commit();
 }
+
+ImageType::Pointer WithFinitePixels(const ImageType * image)
+{
+  if (!image)
+  {
+    throw std::invalid_argument("WithFinitePixels: missing image");
+  }
+  float background = std::numeric_limits<float>::max();
+  bool nonFinite = false;
+  itk::ImageRegionConstIterator<ImageType> read(image, image->GetBufferedRegion());
+  for (; !read.IsAtEnd(); ++read)
+  {
+    const float value = read.Get();
+    if (std::isfinite(value))
+    {
+      background = std::min(background, value);
+    }
+    else
+    {
+      nonFinite = true;
+    }
+  }
+  if (!nonFinite)
+  {
+    return const_cast<ImageType *>(image);
+  }
+  if (background == std::numeric_limits<float>::max())
+  {
+    background = 0.0F; // no finite pixel at all
+  }
+  auto copy = ImageType::New();
+  copy->CopyInformation(image);
+  copy->SetRegions(image->GetBufferedRegion());
+  copy->Allocate();
+  itk::ImageRegionIterator<ImageType> write(copy, copy->GetBufferedRegion());
+  for (read.GoToBegin(); !read.IsAtEnd(); ++read, ++write)
+  {
+    write.Set(std::isfinite(read.Get()) ? read.Get() : background);
+  }
+  return copy;
+}
+
 
 ImageType::Pointer ResampleOntoGrid(const ImageType * moving, const ImageType * fixed)
 {

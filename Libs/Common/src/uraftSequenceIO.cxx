@@ -2,9 +2,12 @@
 
 #include "uraftAtomicOutput.h"
 
+#include "itkGDCMImageIO.h"
+#include "itkGDCMSeriesFileNames.h"
 #include "itkImageFileReader.h"
 #include "itkImageFileWriter.h"
 #include "itkImageIOFactory.h"
+#include "itkImageSeriesReader.h"
 #include "itkMetaDataObject.h"
 #include "itkVectorImage.h"
 
@@ -19,11 +22,22 @@
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
+#include <fstream>
+#include <iostream>
+#include <sstream>
 #include <stdexcept>
 #include <string>
 
+#include <unistd.h>
+
 namespace uraft
 {
+namespace detail
+{
+/** Throws when a MetaImage file holds less pixel data than its header announces (uraftImageIO.cxx). */
+void CheckMetaImageDataComplete(const std::filesystem::path & path, itk::ImageIOBase * io);
+} // namespace detail
+
 namespace
 {
 
@@ -244,9 +258,49 @@ ReadListAxisSequence(const std::filesystem::path & path, itk::ImageIOBase * io)
   return image;
 }
 
+/** OpenCV's video backends (FFmpeg, GStreamer) print their complaints about a file straight on the standard error
+ *  stream, a dozen lines for a file that is not a video; while a video is opened and read, file descriptor 2
+ *  goes to a scratch file instead, so that a module's error stays one line. */
+class StandardErrorSilenced
+{
+public:
+  StandardErrorSilenced()
+  {
+    std::cerr.flush();
+    std::fflush(stderr);
+    m_Saved = ::dup(STDERR_FILENO);
+    m_Scratch = std::tmpfile();
+    if (m_Saved >= 0 && m_Scratch)
+    {
+      ::dup2(::fileno(m_Scratch), STDERR_FILENO);
+    }
+  }
+  ~StandardErrorSilenced()
+  {
+    std::cerr.flush();
+    std::fflush(stderr);
+    if (m_Saved >= 0)
+    {
+      ::dup2(m_Saved, STDERR_FILENO);
+      ::close(m_Saved);
+    }
+    if (m_Scratch)
+    {
+      std::fclose(m_Scratch);
+    }
+  }
+  StandardErrorSilenced(const StandardErrorSilenced &) = delete;
+  StandardErrorSilenced & operator=(const StandardErrorSilenced &) = delete;
+
+private:
+  int m_Saved = -1;
+  std::FILE * m_Scratch = nullptr;
+};
+
 ImageSequence
 ReadVideo(const std::filesystem::path & path)
 {
+  const StandardErrorSilenced silenced;
   cv::VideoCapture capture(path.string());
   if (!capture.isOpened())
   {
@@ -363,6 +417,184 @@ CheckFramesAgree(const ImageSequence & sequence)
   }
 }
 
+/** ITK's readers (MetaIO, GDCM) print what they dislike (bad headers, short pixel data) on std::cerr, several
+ *  lines of it, before they throw or carry on; while a file is read that text is kept here instead, so that a
+ *  module's error stays one line. */
+class ConsoleCapture
+{
+public:
+  ConsoleCapture()
+    : m_Previous(std::cerr.rdbuf(m_Text.rdbuf()))
+  {}
+  ~ConsoleCapture() { std::cerr.rdbuf(m_Previous); }
+  ConsoleCapture(const ConsoleCapture &) = delete;
+  ConsoleCapture & operator=(const ConsoleCapture &) = delete;
+  /** The first line printed, trimmed, or `otherwise`: often a better reason than the exception's. */
+  std::string Reason(const std::string & otherwise) const
+  {
+    const std::string text = m_Text.str();
+    const auto start = text.find_first_not_of(" \t\r\n");
+    if (start == std::string::npos)
+    {
+      return otherwise;
+    }
+    std::string line = text.substr(start, text.find_first_of("\r\n", start) - start);
+    while (!line.empty() && (line.back() == '.' || line.back() == ' '))
+    {
+      line.pop_back();
+    }
+    return line.empty() ? otherwise : line;
+  }
+  /** Throws when GDCM found less pixel data than the header announces (it fills in and carries on). */
+  void CheckDicomComplete(const std::filesystem::path & path) const
+  {
+    if (m_Text.str().find("Incomplete Pixel Data") != std::string::npos)
+    {
+      throw std::runtime_error("cannot read " + path.string() + ": truncated DICOM pixel data");
+    }
+  }
+
+private:
+  std::ostringstream m_Text;
+  std::streambuf * m_Previous;
+};
+
+/** The Transfer Syntax UID (0002,0010) of a DICOM file, from its file meta information (explicit VR little endian
+ *  after the 128-byte preamble and "DICM"); empty if not found. */
+std::string
+DicomTransferSyntax(const std::filesystem::path & path)
+{
+  std::ifstream in(path, std::ios::binary);
+  char magic[4] = {};
+  in.seekg(128);
+  in.read(magic, 4);
+  if (!in || std::string(magic, 4) != "DICM")
+  {
+    return {};
+  }
+  for (int element = 0; element < 64 && in; ++element)
+  {
+    unsigned char head[8];
+    if (!in.read(reinterpret_cast<char *>(head), 8))
+    {
+      break;
+    }
+    const unsigned group = head[0] | (head[1] << 8);
+    const unsigned tag = head[2] | (head[3] << 8);
+    if (group != 0x0002)
+    {
+      break;
+    }
+    const std::string vr(reinterpret_cast<char *>(head) + 4, 2);
+    std::uint32_t length = head[6] | (head[7] << 8);
+    if (vr == "OB" || vr == "OW" || vr == "SQ" || vr == "UN" || vr == "UT")
+    {
+      unsigned char longLength[4];
+      in.read(reinterpret_cast<char *>(longLength), 4);
+      length = longLength[0] | (longLength[1] << 8) | (longLength[2] << 16) | (std::uint32_t(longLength[3]) << 24);
+    }
+    if (length > 4096)
+    {
+      break;
+    }
+    std::string value(length, '\0');
+    in.read(value.data(), length);
+    if (tag == 0x0010)
+    {
+      value.erase(std::find_if(value.begin(), value.end(), [](char c) { return c == '\0' || c == ' '; }), value.end());
+      return value;
+    }
+  }
+  return {};
+}
+
+/** Uncompressed DICOM holds every pixel byte: a shorter file is truncated. */
+void
+CheckDicomSize(const std::filesystem::path & path, itk::ImageIOBase * io)
+{
+  const std::string syntax = DicomTransferSyntax(path);
+  if (syntax == "1.2.840.10008.1.2" || syntax == "1.2.840.10008.1.2.1" || syntax == "1.2.840.10008.1.2.2")
+  {
+    std::error_code error;
+    if (std::filesystem::file_size(path, error) < static_cast<std::uintmax_t>(io->GetImageSizeInBytes()))
+    {
+      throw std::runtime_error("cannot read " + path.string() + ": truncated DICOM pixel data");
+    }
+  }
+}
+
+/** DICOM frame times: the Frame Time (0018,1063), in ms, gives frame k the time k * FrameTime. Empty when the
+ *  tag is absent or not a positive number. */
+std::vector<double>
+TimestampsFromFrameTime(const itk::MetaDataDictionary & dictionary, std::size_t frames)
+{
+  std::string text;
+  if (!itk::ExposeMetaData<std::string>(dictionary, "0018|1063", text))
+  {
+    return {};
+  }
+  char * end = nullptr;
+  const double milliseconds = std::strtod(text.c_str(), &end);
+  if (end == text.c_str() || !(milliseconds > 0.0) || !std::isfinite(milliseconds))
+  {
+    return {};
+  }
+  std::vector<double> timestamps;
+  for (std::size_t k = 0; k < frames; ++k)
+  {
+    timestamps.push_back(static_cast<double>(k) * milliseconds / 1000.0);
+  }
+  return timestamps;
+}
+
+/** A folder of DICOM files: its first series, one multi-frame file or single-frame files in instance order
+ *  (stacked), with frame times from the first file's Frame Time. */
+SequenceImageType::Pointer
+ReadDicomFolder(const std::filesystem::path & folder, std::vector<double> & timestamps)
+{
+  ConsoleCapture console;
+  auto names = itk::GDCMSeriesFileNames::New();
+  names->SetUseSeriesDetails(false);
+  names->SetDirectory(folder.string());
+  const std::vector<std::string> & series = names->GetSeriesUIDs();
+  if (series.empty())
+  {
+    throw std::runtime_error("cannot read " + folder.string() + ": a folder without DICOM images");
+  }
+  const std::vector<std::string> files = names->GetFileNames(series.front());
+  auto io = itk::GDCMImageIO::New();
+  SequenceImageType::Pointer image;
+  try
+  {
+    if (files.size() == 1)
+    {
+      io->SetFileName(files.front());
+      io->ReadImageInformation();
+      CheckDicomSize(files.front(), io);
+      auto reader = itk::ImageFileReader<SequenceImageType>::New();
+      reader->SetImageIO(io);
+      reader->SetFileName(files.front());
+      reader->Update();
+      image = reader->GetOutput();
+    }
+    else
+    {
+      auto reader = itk::ImageSeriesReader<SequenceImageType>::New();
+      reader->SetImageIO(io);
+      reader->SetFileNames(files);
+      reader->Update();
+      image = reader->GetOutput();
+    }
+  }
+  catch (const itk::ExceptionObject & error)
+  {
+    throw std::runtime_error("cannot read " + folder.string() + ": " + console.Reason(error.GetDescription()));
+  }
+  console.CheckDicomComplete(folder);
+  timestamps = TimestampsFromFrameTime(io->GetMetaDataDictionary(), image->GetLargestPossibleRegion().GetSize()[2]);
+  return image;
+}
+
 } // namespace
 
 SequenceImageType::Pointer
@@ -412,24 +644,42 @@ UnstackFrames(const SequenceImageType * image, const std::vector<double> & times
 ImageSequence
 ReadSequence(const std::filesystem::path & path, double frameRate, unsigned minimumFrames)
 {
-  CheckReadable(path);
+  std::error_code folderError;
+  const bool folder = std::filesystem::is_directory(path, folderError);
+  if (!folder)
+  {
+    CheckReadable(path);
+  }
   ImageSequence sequence;
-  if (IsVideo(path))
+  if (folder)
+  {
+    std::vector<double> timestamps;
+    const SequenceImageType::Pointer image = ReadDicomFolder(path, timestamps);
+    sequence = UnstackFrames(image, timestamps);
+  }
+  else if (IsVideo(path))
   {
     sequence = ReadVideo(path);
   }
   else
   {
+    ConsoleCapture console;
     auto io = itk::ImageIOFactory::CreateImageIO(path.string().c_str(), itk::IOFileModeEnum::ReadMode);
     if (!io)
     {
       throw std::runtime_error("cannot read " + path.string() + ": unknown image format");
     }
     SequenceImageType::Pointer image;
+    const bool dicom = dynamic_cast<itk::GDCMImageIO *>(io.GetPointer()) != nullptr;
     try
     {
       io->SetFileName(path.string());
       io->ReadImageInformation();
+      if (dicom)
+      {
+        CheckDicomSize(path, io);
+      }
+      detail::CheckMetaImageDataComplete(path, io);
       if (io->GetNumberOfDimensions() > 3)
       {
         throw std::runtime_error("cannot read " + path.string() + ": not a 2D+t sequence (" +
@@ -451,10 +701,19 @@ ReadSequence(const std::filesystem::path & path, double frameRate, unsigned mini
     }
     catch (const itk::ExceptionObject & error)
     {
-      throw std::runtime_error("cannot read " + path.string() + ": " + error.GetDescription());
+      throw std::runtime_error("cannot read " + path.string() + ": " + console.Reason(error.GetDescription()));
     }
     const std::size_t frames = image->GetLargestPossibleRegion().GetSize()[2];
-    sequence = UnstackFrames(image, TimestampsFromDictionary(io->GetMetaDataDictionary(), frames));
+    std::vector<double> timestamps = TimestampsFromDictionary(io->GetMetaDataDictionary(), frames);
+    if (dicom)
+    {
+      console.CheckDicomComplete(path);
+    }
+    if (timestamps.empty() && dicom)
+    {
+      timestamps = TimestampsFromFrameTime(io->GetMetaDataDictionary(), frames);
+    }
+    sequence = UnstackFrames(image, timestamps);
   }
   if (sequence.frames.size() < minimumFrames || sequence.frames.empty())
   {

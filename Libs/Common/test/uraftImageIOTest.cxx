@@ -12,6 +12,9 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <limits>
+
+#include <cmath>
 #include <fstream>
 #include <string>
 
@@ -358,6 +361,32 @@ TEST_F(ImageIOTest, AcceptsSingleSliceVolume)
   EXPECT_DOUBLE_EQ(image->GetSpacing()[1], 0.4);
   EXPECT_DOUBLE_EQ(image->GetOrigin()[0], 1.0);
   EXPECT_FLOAT_EQ(image->GetPixel({ { 4, 3 } }), 7.0f);
+}
+
+TEST(WithFinitePixels, NonFinitePixelsBecomeTheBackground)
+{
+  auto image = ImageType::New();
+  ImageType::SizeType size = { { 4, 3 } };
+  image->SetRegions(size);
+  const double spacing[2] = { 0.2, 0.4 };
+  image->SetSpacing(spacing);
+  image->Allocate();
+  image->FillBuffer(7.0F);
+  EXPECT_EQ(uraft::WithFinitePixels(image).GetPointer(), image.GetPointer()) << "a finite image is not copied";
+
+  image->SetPixel({ { 1, 1 } }, -2.0F);
+  image->SetPixel({ { 0, 0 } }, std::numeric_limits<float>::quiet_NaN());
+  image->SetPixel({ { 3, 2 } }, -std::numeric_limits<float>::infinity());
+  const auto finite = uraft::WithFinitePixels(image);
+  ASSERT_NE(finite.GetPointer(), image.GetPointer());
+  EXPECT_TRUE(uraft::SameGrid(finite, image));
+  EXPECT_EQ(finite->GetPixel({ { 0, 0 } }), -2.0F);
+  EXPECT_EQ(finite->GetPixel({ { 3, 2 } }), -2.0F);
+  EXPECT_EQ(finite->GetPixel({ { 2, 1 } }), 7.0F);
+  EXPECT_TRUE(std::isnan(image->GetPixel({ { 0, 0 } }))) << "the input is left alone";
+
+  image->FillBuffer(std::numeric_limits<float>::quiet_NaN());
+  EXPECT_EQ(uraft::WithFinitePixels(image)->GetPixel({ { 2, 2 } }), 0.0F);
 }
 
 TEST(ResampleOntoGrid, LinearImageIsReproduced)

@@ -9,8 +9,9 @@ namespace uraft
 {
 
 /** Normalized cross-correlation (Pearson correlation of the pixel values) of two images on one grid, over the
- *  region, in [-1, 1]. 0 when either image is constant over the region. Throws std::invalid_argument for
- *  images on different grids. */
+ *  region, in [-1, 1]; pixels where either value is NaN or infinite are left out. 0 when either image is
+ *  constant over the region. Throws std::invalid_argument for images on different grids or a region without a
+ *  finite pair. */
 double NormalizedCrossCorrelation(const ImageType * a, const ImageType * b, const MetricRegion & region = {});
 
 /** Parameters of the multi-scale structural similarity (Wang, Simoncelli, Bovik 2003). */

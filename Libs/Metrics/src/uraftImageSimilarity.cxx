@@ -25,13 +25,17 @@ double NormalizedCrossCorrelation(const ImageType * a, const ImageType * b, cons
 {
   detail::RequireSameGrid(a, b, "NormalizedCrossCorrelation");
   const auto evaluated = detail::EvaluatedRegion(a, region);
+  const auto counted = [&](const itk::ImageRegionConstIteratorWithIndex<ImageType> & it) {
+    return detail::Inside(region, it.GetIndex()) && std::isfinite(it.Get()) &&
+           std::isfinite(b->GetPixel(it.GetIndex()));
+  };
   // Two passes (means, then centred sums) for accuracy.
   double sumA = 0.0;
   double sumB = 0.0;
   std::size_t n = 0;
   for (itk::ImageRegionConstIteratorWithIndex<ImageType> it(a, evaluated); !it.IsAtEnd(); ++it)
   {
-    if (detail::Inside(region, it.GetIndex()))
+    if (counted(it))
     {
       sumA += it.Get();
       sumB += b->GetPixel(it.GetIndex());
@@ -40,7 +44,7 @@ double NormalizedCrossCorrelation(const ImageType * a, const ImageType * b, cons
   }
   if (n == 0)
   {
-    throw std::invalid_argument("NormalizedCrossCorrelation: the region holds no pixel");
+    throw std::invalid_argument("NormalizedCrossCorrelation: the region holds no pixel with finite values");
   }
   const double meanA = sumA / static_cast<double>(n);
   const double meanB = sumB / static_cast<double>(n);
@@ -49,7 +53,7 @@ double NormalizedCrossCorrelation(const ImageType * a, const ImageType * b, cons
   double bb = 0.0;
   for (itk::ImageRegionConstIteratorWithIndex<ImageType> it(a, evaluated); !it.IsAtEnd(); ++it)
   {
-    if (detail::Inside(region, it.GetIndex()))
+    if (counted(it))
     {
       const double da = it.Get() - meanA;
       const double db = b->GetPixel(it.GetIndex()) - meanB;

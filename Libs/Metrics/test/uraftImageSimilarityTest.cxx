@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <limits>
 #include <random>
 
 namespace
@@ -60,6 +61,17 @@ TEST(NCC, KnownValues)
   inner.borderMargin = 5;
   EXPECT_NEAR(uraft::NormalizedCrossCorrelation(a, a, inner), 1.0, 1e-12);
   EXPECT_THROW(uraft::NormalizedCrossCorrelation(a, MakeImage(64, 47)), std::invalid_argument);
+}
+
+TEST(NCC, LeavesOutNonFinitePixels)
+{
+  const auto a = MakeImage(64, 48);
+  const auto b = Map(a, 2.0f, 1.0f);
+  b->SetPixel({ { 3, 4 } }, std::numeric_limits<float>::quiet_NaN());
+  a->SetPixel({ { 10, 20 } }, std::numeric_limits<float>::infinity());
+  EXPECT_NEAR(uraft::NormalizedCrossCorrelation(a, b), 1.0, 1e-6);
+  const auto allNaN = Map(a, 0.0f, std::numeric_limits<float>::quiet_NaN());
+  EXPECT_THROW(uraft::NormalizedCrossCorrelation(a, allNaN), std::invalid_argument);
 }
 
 TEST(MSSSIM, ScalesFollowImageSize)

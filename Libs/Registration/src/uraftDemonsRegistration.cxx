@@ -179,8 +179,8 @@ DisplacementFieldType::Pointer RegisterWithDemons(const ImageType * fixed, const
   Validate(fixed, moving, p);
 
   // Moving onto the fixed grid, speckle reduction, intensity normalization.
-  const ImageType::Pointer fixedSmoothed = Despeckle(fixed, p);
-  ImageType::Pointer movingPrepared = Despeckle(ResampleOntoGrid(moving, fixed), p);
+  const ImageType::Pointer fixedSmoothed = Despeckle(WithFinitePixels(fixed), p);
+  ImageType::Pointer movingPrepared = Despeckle(ResampleOntoGrid(WithFinitePixels(moving), fixed), p);
   if (p.histogramMatching)
   {
     auto matching = itk::HistogramMatchingImageFilter<ImageType, ImageType>::New();

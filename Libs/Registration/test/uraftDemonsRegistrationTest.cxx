@@ -7,7 +7,9 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <iostream>
+#include <limits>
 
 namespace uraft
 {
@@ -113,6 +115,31 @@ TEST(DemonsRegistration, ToleratesIndependentNoise)
   }
   const auto field = RegisterWithDemons(c.fixed, c.moving);
   const Errors e = Evaluate(c, field, "independent noise");
+  EXPECT_LT(e.estimated, 0.4 * e.identity);
+}
+
+TEST(DemonsRegistration, NaNPixelsAreBackground)
+{
+  // A strip of NaN (outside an ultrasound sector, say) neither spreads into the field nor stops the registration.
+  Grid grid;
+  Case c = MakeCase(grid);
+  const auto size = c.fixed->GetLargestPossibleRegion().GetSize();
+  for (auto * image : { c.fixed.GetPointer(), c.moving.GetPointer() })
+  {
+    for (itk::ImageRegionIterator<ImageType> it(image, image->GetBufferedRegion()); !it.IsAtEnd(); ++it)
+    {
+      if (it.GetIndex()[0] < 3 || it.GetIndex()[0] >= static_cast<long>(size[0]) - 3)
+      {
+        it.Set(std::numeric_limits<float>::quiet_NaN());
+      }
+    }
+  }
+  const auto field = RegisterWithDemons(c.fixed, c.moving);
+  for (itk::ImageRegionConstIterator<DisplacementFieldType> it(field, field->GetBufferedRegion()); !it.IsAtEnd(); ++it)
+  {
+    ASSERT_TRUE(std::isfinite(it.Get()[0]) && std::isfinite(it.Get()[1])) << "at " << it.GetIndex();
+  }
+  const Errors e = Evaluate(c, field, "NaN border");
   EXPECT_LT(e.estimated, 0.4 * e.identity);
 }
 

@@ -6,6 +6,7 @@
 
 #include "uraftAtomicOutput.h"
 #include "uraftCommandLine.h"
+#include "uraftImageIO.h"
 #include "uraftMotionCompensation.h"
 #include "uraftProgressReporter.h"
 #include "uraftSequenceIO.h"
@@ -145,7 +146,11 @@ int main(int argc, char * argv[])
       itk::MultiThreaderBase::SetGlobalDefaultNumberOfThreads(parameters.threads);
     }
     cli::ProgressReporter progress("RespiratoryMotionCompensation", "Respiratory motion compensation");
-    const ImageSequence sequence = ReadSequence(a.GetString("inputSequence"), parameters.frameRate, 2);
+    ImageSequence sequence = ReadSequence(a.GetString("inputSequence"), parameters.frameRate, 2);
+    for (auto & frame : sequence.frames)
+    {
+      frame = WithFinitePixels(frame);
+    }
     if (parameters.referenceFrame >= sequence.frames.size())
     {
       throw std::runtime_error("--referenceFrame " + std::to_string(parameters.referenceFrame) +

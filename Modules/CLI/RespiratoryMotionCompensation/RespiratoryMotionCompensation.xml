@@ -15,7 +15,7 @@
     <file fileExtensions=".igs.mha,.igs.nrrd,.mha,.mhd,.nrrd,.nii.gz,.mp4,.avi">
       <name>inputSequence</name>
       <label>Input sequence</label>
-      <description><![CDATA[2D+t sequence: a PLUS recording (.igs.mha/.igs.nrrd, frame times from Seq_FrameNNNN_Timestamp), a plain 3-D .mha/.nrrd whose third axis is the frame (frame interval = third spacing), or an .mp4/.avi cine loop (frame rate from the file).]]></description>
+      <description><![CDATA[2D+t sequence: a PLUS recording (.igs.mha/.igs.nrrd, frame times from Seq_FrameNNNN_Timestamp), a plain 3-D .mha/.nrrd whose third axis is the frame (frame interval = third spacing), or an .mp4/.avi cine loop (frame rate from the file). NaN or infinite pixels count as background (the smallest finite value of their frame).]]></description>
       <channel>input</channel>
       <longflag>inputSequence</longflag>
     </file>

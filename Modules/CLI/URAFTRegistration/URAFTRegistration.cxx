@@ -98,8 +98,8 @@ int main(int argc, char * argv[])
       itk::MultiThreaderBase::SetGlobalDefaultNumberOfThreads(a.GetInt("threads"));
     }
     cli::ProgressReporter progress("URAFTRegistration", "Deformable registration of two 2-D frames");
-    const ImageType::Pointer fixed = ReadImage(a.GetString("fixedVolume"));
-    const ImageType::Pointer moving = ReadImage(a.GetString("movingVolume"));
+    const ImageType::Pointer fixed = WithFinitePixels(ReadImage(a.GetString("fixedVolume")));
+    const ImageType::Pointer moving = WithFinitePixels(ReadImage(a.GetString("movingVolume")));
     progress.Progress(0.05);
 
     const DisplacementFieldType::Pointer field = Register(a, fixed, moving, progress);

@@ -15,7 +15,7 @@
     <image type="scalar">
       <name>fixedVolume</name>
       <label>Fixed image</label>
-      <description><![CDATA[Reference frame (2-D, or 3-D with one slice). Its grid is the grid of the outputs.]]></description>
+      <description><![CDATA[Reference frame (2-D, or 3-D with one slice). Its grid is the grid of the outputs. NaN or infinite pixels, in either frame, count as background (the smallest finite value).]]></description>
       <channel>input</channel>
       <longflag>fixedVolume</longflag>
     </image>
