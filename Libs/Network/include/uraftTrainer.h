@@ -22,6 +22,11 @@ struct TrainingOptions
   double weightDecay = 1e-4;     ///< AdamW
   double gradientClip = 1.0;     ///< max gradient norm
   double warmupFraction = 0.05;  ///< share of steps rising to the peak rate
+  /** Share of training pairs whose refinement starts from a random smooth flow instead of zero. A network trained
+   *  only from zero learns a first jump that ignores where it starts, so warm starts in sequences drift; random
+   *  starts make the update depend on the correlation around the current estimate. */
+  double perturbedStartFraction = 0.0;
+  double perturbedStartAmplitude = 4.0; ///< pixels: largest component of the random starting flow
   UnsupervisedLossOptions loss;
   AugmentationOptions augmentation;
   int64_t validationInterval = 100; ///< steps between validation EPEs (0 disables)
@@ -34,6 +39,10 @@ struct TrainingOptions
 /** Learning rate of step `step` under the linear one-cycle schedule (as RAFT: peak/25 rising to the peak over
  *  the warm-up, then falling linearly to peak/25e4). LibTorch's C++ API has no OneCycleLR. */
 double OneCycleLearningRate(int64_t step, int64_t steps, double peak, double warmupFraction);
+
+/** A smooth random flow (batch, 2, height, width) in pixels: uniform values in [-amplitude, amplitude] on a 3 x 3
+ *  lattice, bilinearly interpolated (the starting flows of perturbedStartFraction). */
+torch::Tensor RandomSmoothFlow(int64_t batch, int64_t height, int64_t width, double amplitude, std::mt19937_64 & random);
 
 struct TrainingProgress
 {
@@ -68,6 +77,8 @@ public:
 
 private:
   void SaveCheckpoint() const;
+  /** A random smooth starting flow (N, 2, H, W) for perturbedStartFraction of the batches, else undefined. */
+  torch::Tensor PerturbedStart(const torch::Tensor & fixed);
 
   Model m_Model;
   TrainingOptions m_Options;

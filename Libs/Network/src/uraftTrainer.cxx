@@ -165,7 +165,7 @@ Trainer::Step(const TrainingSample & raw)
   const auto fixed = Normalize(sample.fixed, m_Model);
   const auto moving = Normalize(sample.moving, m_Model);
 
-  auto forward = m_Model.network(fixed, moving, m_Options.iterations);
+  auto forward = m_Model.network(fixed, moving, m_Options.iterations, PerturbedStart(fixed));
   auto value = DirectionalLoss(forward.flows, fixed, moving, m_Options.loss);
   if (m_Options.loss.cyclic)
   {
@@ -187,6 +187,36 @@ Trainer::Step(const TrainingSample & raw)
   m_Optimizer->step();
   ++m_Step;
   return value;
+}
+
+torch::Tensor
+RandomSmoothFlow(int64_t batch, int64_t height, int64_t width, double amplitude, std::mt19937_64 & random)
+{
+  // Uniform values on a 3 x 3 lattice, bilinearly interpolated: smooth like tissue motion, bounded by amplitude.
+  std::uniform_real_distribution<double> unit(0.0, 1.0);
+  std::vector<float> lattice(static_cast<size_t>(batch * 2 * 9));
+  for (auto & value : lattice)
+  {
+    value = static_cast<float>(amplitude * (2.0 * unit(random) - 1.0));
+  }
+  const auto coarse = torch::from_blob(lattice.data(), { batch, 2, 3, 3 }, torch::kFloat);
+  return torch::nn::functional::interpolate(coarse,
+                                            torch::nn::functional::InterpolateFuncOptions()
+                                              .size(std::vector<int64_t>{ height, width })
+                                              .mode(torch::kBilinear)
+                                              .align_corners(true));
+}
+
+torch::Tensor
+Trainer::PerturbedStart(const torch::Tensor & fixed)
+{
+  std::uniform_real_distribution<double> unit(0.0, 1.0);
+  if (m_Options.perturbedStartFraction <= 0.0 || unit(m_Random) >= m_Options.perturbedStartFraction)
+  {
+    return {};
+  }
+  const double amplitude = m_Options.perturbedStartAmplitude * unit(m_Random);
+  return RandomSmoothFlow(fixed.size(0), fixed.size(2), fixed.size(3), amplitude, m_Random).to(fixed.options());
 }
 
 double

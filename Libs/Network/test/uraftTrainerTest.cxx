@@ -59,6 +59,52 @@ TEST(Trainer, AFewStepsOnATinyCropLowerTheLoss)
   EXPECT_LT(last, 0.8 * first) << "first " << first << " last " << last;
 }
 
+TEST(RandomSmoothFlow, IsBoundedSmoothAndReproducible)
+{
+  std::mt19937_64 random(3);
+  const auto flow = RandomSmoothFlow(2, 40, 48, 4.0, random);
+  ASSERT_EQ(flow.sizes(), (std::vector<int64_t>{ 2, 2, 40, 48 }));
+  EXPECT_LE(flow.abs().max().item<double>(), 4.0 + 1e-5);
+  EXPECT_GT(flow.abs().max().item<double>(), 0.5);
+  // Neighbouring rows differ by at most 2 x amplitude over one lattice spacing, (40 - 1) / 2 rows.
+  const double step = 2.0 * 4.0 / 19.5;
+  EXPECT_LE((flow.slice(2, 1) - flow.slice(2, 0, -1)).abs().max().item<double>(), step + 1e-4);
+  std::mt19937_64 again(3);
+  EXPECT_TRUE(torch::equal(flow, RandomSmoothFlow(2, 40, 48, 4.0, again)));
+}
+
+TEST(Trainer, LearnsToCorrectPerturbedStarts)
+{
+  at::set_num_threads(2);
+  torch::manual_seed(4);
+  Model model;
+  model.network = RAFT(RAFTConfiguration::For(RAFTVariant::Small));
+  TrainingOptions options;
+  options.steps = 40;
+  options.iterations = 3;
+  options.warmupFraction = 0.1;
+  options.validationInterval = 0;
+  options.perturbedStartFraction = 1.0;
+  options.perturbedStartAmplitude = 3.0;
+  options.augmentation.speckleStandardDeviation = 0.0;
+  options.augmentation.swapProbability = 0.0;
+  std::mt19937_64 fixedRandom(9);
+  const auto sample = ShiftedTexture(fixedRandom);
+  Trainer trainer(model, options, [&](std::mt19937_64 &) { return sample; }, { sample });
+
+  std::vector<double> losses;
+  trainer.Run([&](const TrainingProgress & progress) { losses.push_back(progress.loss); });
+  ASSERT_EQ(losses.size(), 40u);
+  double first = 0.0;
+  double last = 0.0;
+  for (int i = 0; i < 5; ++i)
+  {
+    first += losses[i];
+    last += losses[35 + i];
+  }
+  EXPECT_LT(last, 0.8 * first) << "first " << first / 5 << " last " << last / 5;
+}
+
 TEST(Trainer, ResumesFromItsCheckpoint)
 {
   at::set_num_threads(2);

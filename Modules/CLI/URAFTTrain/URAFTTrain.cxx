@@ -121,6 +121,8 @@ main(int argc, char * argv[])
     options.loss.smoothnessWeight = a.GetDouble("smoothnessWeight");
     options.loss.edgeAwareness = a.GetDouble("edgeAwareness");
     options.loss.cyclic = a.GetBool("cyclicLoss");
+    options.perturbedStartFraction = a.GetDouble("perturbedStartFraction");
+    options.perturbedStartAmplitude = a.GetDouble("perturbedStartAmplitude");
     options.validationInterval = a.GetInt("validationInterval");
     options.checkpointInterval = a.GetInt("checkpointInterval");
     options.checkpointDirectory = a.HasValue("checkpointDirectory") ? a.GetString("checkpointDirectory") : "";

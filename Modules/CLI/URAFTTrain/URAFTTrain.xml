@@ -146,6 +146,22 @@
       <description><![CDATA[Add the moving-image cycle of the U-RAFT loss (--cyclicLoss=false for the fixed-image term only)]]></description>
       <default>true</default>
     </boolean>
+    <double>
+      <name>perturbedStartFraction</name>
+      <label>Perturbed-start fraction</label>
+      <longflag>perturbedStartFraction</longflag>
+      <description><![CDATA[Share of training pairs whose refinement starts from a random smooth flow instead of zero, so that the network learns to correct a warm start (as sequences give it) rather than to jump from zero]]></description>
+      <default>0</default>
+      <constraints><minimum>0</minimum><maximum>1</maximum></constraints>
+    </double>
+    <double>
+      <name>perturbedStartAmplitude</name>
+      <label>Perturbed-start amplitude</label>
+      <longflag>perturbedStartAmplitude</longflag>
+      <description><![CDATA[Largest component of a random starting flow, pixels]]></description>
+      <default>4</default>
+      <constraints><minimum>0</minimum><maximum>64</maximum></constraints>
+    </double>
     <integer>
       <name>seed</name>
       <label>Seed</label>
