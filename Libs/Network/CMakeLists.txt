@@ -11,6 +11,7 @@ add_library(URAFTNetwork STATIC
   src/uraftSpatialTransformer.cxx
   src/uraftUnsupervisedLoss.cxx
   src/uraftModelFile.cxx
+  src/uraftModelDiagnostics.cxx
   src/uraftFlowEstimator.cxx
   src/uraftTrainingSample.cxx
   src/uraftTrainer.cxx)
@@ -26,6 +27,7 @@ if(BUILD_TESTING)
       test/uraftSpatialTransformerTest.cxx
       test/uraftUnsupervisedLossTest.cxx
       test/uraftModelFileTest.cxx
+      test/uraftModelDiagnosticsTest.cxx
       test/uraftFlowEstimatorTest.cxx
       test/uraftTrainerTest.cxx
       test/uraftOnDemandCorrelationTest.cxx

@@ -8,4 +8,10 @@ if(BUILD_TESTING)
   uraft_add_gtest(URAFTTrainingTests
     SOURCES test/uraftTrainingDataTest.cxx
     LIBRARIES URAFTTraining URAFTNetwork)
+
+  # Acceptance targets of the shipped model's features and refinement; see Docs/Training.md.
+  uraft_add_gtest(URAFTTrainingModelQualityTests
+    SOURCES test/uraftShippedModelDiagnosticsQualityTest.cxx
+    LIBRARIES URAFTTraining URAFTNetwork
+    LABELS ModelQuality)
 endif()
