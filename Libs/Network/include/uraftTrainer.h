@@ -23,8 +23,8 @@ struct TrainingOptions
   double gradientClip = 1.0;     ///< max gradient norm
   double warmupFraction = 0.05;  ///< share of steps rising to the peak rate
   /** Share of training pairs whose refinement starts from a random smooth flow instead of zero. A network trained
-   *  only from zero learns a first jump that ignores where it starts, so warm starts in sequences drift; random
-   *  starts make the update depend on the correlation around the current estimate. */
+   *  only from zero may learn a first jump that ignores where it starts, so that warm starts in sequences drift;
+   *  random starts ask the update to correct the current estimate (Docs/Training.md: what it did so far). */
   double perturbedStartFraction = 0.0;
   double perturbedStartAmplitude = 4.0; ///< pixels: largest component of the random starting flow
   UnsupervisedLossOptions loss;
