@@ -1,6 +1,7 @@
 #include "uraftImageIO.h"
 
 #include "uraftAtomicOutput.h"
+#include "uraftReaderConsole.h"
 
 #include "itkCastImageFilter.h"
 #include "itkCompositeTransform.h"
@@ -104,39 +105,7 @@ std::string OneLine(const std::exception & e)
   throw std::runtime_error(path.string() + ": " + what);
 }
 
-/** ITK's readers (MetaIO, GDCM) print what they dislike on std::cerr, several lines of it, before they throw
- *  or carry on; while a file is read that text is kept here instead, so that a module's error stays one line.
- *  Its first line is often the better reason. */
-class ConsoleCapture
-{
-public:
-  ConsoleCapture()
-    : m_Previous(std::cerr.rdbuf(m_Text.rdbuf()))
-  {}
-  ~ConsoleCapture() { std::cerr.rdbuf(m_Previous); }
-  ConsoleCapture(const ConsoleCapture &) = delete;
-  ConsoleCapture & operator=(const ConsoleCapture &) = delete;
-  /** The first line printed, trimmed, or `otherwise`. */
-  std::string Reason(const std::string & otherwise) const
-  {
-    const std::string text = m_Text.str();
-    const auto start = text.find_first_not_of(" \t\r\n");
-    if (start == std::string::npos)
-    {
-      return otherwise;
-    }
-    std::string line = text.substr(start, text.find_first_of("\r\n", start) - start);
-    while (!line.empty() && (line.back() == '.' || line.back() == ' '))
-    {
-      line.pop_back();
-    }
-    return line.empty() ? otherwise : line;
-  }
-
-private:
-  std::ostringstream m_Text;
-  std::streambuf * m_Previous;
-};
+using detail::ConsoleCapture;
 
 /** MetaIO reports a short pixel block on the console and carries on; catch it here instead. */
 void CheckMetaImageComplete(const fs::path & path, itk::ImageIOBase * io)
@@ -312,14 +281,10 @@ double Tolerance(const itk::ImageBase<ImageDimension> * image)
 
 } // namespace
 
-namespace detail
-{
-/** The completeness check of ReadImage, for the sequences ReadSequence reads through MetaIO. */
-void CheckMetaImageDataComplete(const fs::path & path, itk::ImageIOBase * io)
+void detail::CheckMetaImageDataComplete(const fs::path & path, itk::ImageIOBase * io)
 {
   CheckMetaImageComplete(path, io);
 }
-} // namespace detail
 
 ImageType::Pointer ReadImage(const fs::path & path)
 {

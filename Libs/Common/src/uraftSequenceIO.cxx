@@ -1,6 +1,7 @@
 #include "uraftSequenceIO.h"
 
 #include "uraftAtomicOutput.h"
+#include "uraftReaderConsole.h"
 
 #include "itkGDCMImageIO.h"
 #include "itkGDCMSeriesFileNames.h"
@@ -32,12 +33,6 @@
 
 namespace uraft
 {
-namespace detail
-{
-/** Throws when a MetaImage file holds less pixel data than its header announces (uraftImageIO.cxx). */
-void CheckMetaImageDataComplete(const std::filesystem::path & path, itk::ImageIOBase * io);
-} // namespace detail
-
 namespace
 {
 
@@ -417,47 +412,16 @@ CheckFramesAgree(const ImageSequence & sequence)
   }
 }
 
-/** ITK's readers (MetaIO, GDCM) print what they dislike (bad headers, short pixel data) on std::cerr, several
- *  lines of it, before they throw or carry on; while a file is read that text is kept here instead, so that a
- *  module's error stays one line. */
-class ConsoleCapture
-{
-public:
-  ConsoleCapture()
-    : m_Previous(std::cerr.rdbuf(m_Text.rdbuf()))
-  {}
-  ~ConsoleCapture() { std::cerr.rdbuf(m_Previous); }
-  ConsoleCapture(const ConsoleCapture &) = delete;
-  ConsoleCapture & operator=(const ConsoleCapture &) = delete;
-  /** The first line printed, trimmed, or `otherwise`: often a better reason than the exception's. */
-  std::string Reason(const std::string & otherwise) const
-  {
-    const std::string text = m_Text.str();
-    const auto start = text.find_first_not_of(" \t\r\n");
-    if (start == std::string::npos)
-    {
-      return otherwise;
-    }
-    std::string line = text.substr(start, text.find_first_of("\r\n", start) - start);
-    while (!line.empty() && (line.back() == '.' || line.back() == ' '))
-    {
-      line.pop_back();
-    }
-    return line.empty() ? otherwise : line;
-  }
-  /** Throws when GDCM found less pixel data than the header announces (it fills in and carries on). */
-  void CheckDicomComplete(const std::filesystem::path & path) const
-  {
-    if (m_Text.str().find("Incomplete Pixel Data") != std::string::npos)
-    {
-      throw std::runtime_error("cannot read " + path.string() + ": truncated DICOM pixel data");
-    }
-  }
+using detail::ConsoleCapture;
 
-private:
-  std::ostringstream m_Text;
-  std::streambuf * m_Previous;
-};
+/** Throws when GDCM found less pixel data than the header announces (it fills in and carries on). */
+void CheckDicomComplete(const ConsoleCapture & console, const std::filesystem::path & path)
+{
+  if (console.Printed("Incomplete Pixel Data"))
+  {
+    throw std::runtime_error("cannot read " + path.string() + ": truncated DICOM pixel data");
+  }
+}
 
 /** The Transfer Syntax UID (0002,0010) of a DICOM file, from its file meta information (explicit VR little endian
  *  after the 128-byte preamble and "DICM"); empty if not found. */
@@ -590,7 +554,7 @@ ReadDicomFolder(const std::filesystem::path & folder, std::vector<double> & time
   {
     throw std::runtime_error("cannot read " + folder.string() + ": " + console.Reason(error.GetDescription()));
   }
-  console.CheckDicomComplete(folder);
+  CheckDicomComplete(console, folder);
   timestamps = TimestampsFromFrameTime(io->GetMetaDataDictionary(), image->GetLargestPossibleRegion().GetSize()[2]);
   return image;
 }
@@ -707,7 +671,7 @@ ReadSequence(const std::filesystem::path & path, double frameRate, unsigned mini
     std::vector<double> timestamps = TimestampsFromDictionary(io->GetMetaDataDictionary(), frames);
     if (dicom)
     {
-      console.CheckDicomComplete(path);
+      CheckDicomComplete(console, path);
     }
     if (timestamps.empty() && dicom)
     {
