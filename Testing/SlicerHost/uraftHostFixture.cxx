@@ -51,6 +51,14 @@ const std::map<std::string, std::map<std::string, std::string>> & ModuleSettings
         { "validationInterval", "1" },
         { "checkpointInterval", "1" } } },
     { "RespiratoryMotionCompensation", { { "registrationMethod", "demons" }, { "iterations", "5" } } },
+    // One short simulated dataset: the defaults are a full benchmark run (minutes in a release build, more than
+    // a test may take under the sanitizers).
+    { "URAFTBenchmark",
+      { { "methods", "uraftSmall,demons,dis" },
+        { "datasets", "lung" },
+        { "frames", "6" },
+        { "size", "64" },
+        { "memoryCurveSizes", "64,128" } } },
   };
   return settings;
 }
