@@ -10,6 +10,7 @@ add_library(URAFTNetwork STATIC
   src/uraftImagePreprocessing.cxx
   src/uraftSpatialTransformer.cxx
   src/uraftUnsupervisedLoss.cxx
+  src/uraftFeatureMatchingLoss.cxx
   src/uraftModelFile.cxx
   src/uraftModelDiagnostics.cxx
   src/uraftFlowEstimator.cxx
@@ -26,6 +27,7 @@ if(BUILD_TESTING)
       test/uraftRAFTTest.cxx
       test/uraftSpatialTransformerTest.cxx
       test/uraftUnsupervisedLossTest.cxx
+      test/uraftFeatureMatchingLossTest.cxx
       test/uraftModelFileTest.cxx
       test/uraftModelDiagnosticsTest.cxx
       test/uraftFlowEstimatorTest.cxx

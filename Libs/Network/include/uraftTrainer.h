@@ -27,6 +27,17 @@ struct TrainingOptions
    *  random starts ask the update to correct the current estimate (Docs/Training.md: what it did so far). */
   double perturbedStartFraction = 0.0;
   double perturbedStartAmplitude = 4.0; ///< pixels: largest component of the random starting flow
+  /** Warp pairs: each batch's fixed images and their warp by a random smooth flow, augmented independently. The
+   *  correspondence comes from the warp, not from labels. Two optional terms use them: FeatureMatchingLoss, which
+   *  teaches the encoder features whose correlation peaks at the true match, and RAFT's L1 sequence loss against
+   *  the warp, which teaches the update to follow the correlation. The spatial transformer's loss alone taught
+   *  neither on a CPU budget (Docs/Training.md). Weights of 0 disable them. */
+  double featureMatchingWeight = 0.0;
+  double warpFlowWeight = 0.0;
+  double warpPairAmplitude = 12.0; ///< pixels: largest component of the random warp
+  /** Multiplicative noise of each image of a warp pair, standing in for the speckle decorrelation of real motion
+   *  (the batches' own speckle augmentation is much weaker). */
+  double warpPairSpeckle = 0.25;
   UnsupervisedLossOptions loss;
   AugmentationOptions augmentation;
   int64_t validationInterval = 100; ///< steps between validation EPEs (0 disables)
@@ -50,6 +61,8 @@ struct TrainingProgress
   double loss = 0.0;
   double similarity = 0.0; ///< 1 - MS-SSIM of the fixed image (final iteration)
   double smoothness = 0.0;
+  double featureMatching = 0.0; ///< FeatureMatchingLoss on the warp pairs (0 when they are not used)
+  double warpFlowError = 0.0;   ///< L1 sequence loss of the flow on the warp pairs, pixels (0 when not used)
   double learningRate = 0.0;
   double validationEPE = -1.0; ///< pixels; negative when not validated at this step
   double seconds = 0.0;        ///< since the start of this run
@@ -79,6 +92,8 @@ private:
   void SaveCheckpoint() const;
   /** A random smooth starting flow (N, 2, H, W) for perturbedStartFraction of the batches, else undefined. */
   torch::Tensor PerturbedStart(const torch::Tensor & fixed);
+  /** The warp-pair terms for `images` (raw, N x 1 x H x W): adds them to `value` with their weights. */
+  void AddWarpPairTerms(const torch::Tensor & images, LossValue & value);
 
   Model m_Model;
   TrainingOptions m_Options;

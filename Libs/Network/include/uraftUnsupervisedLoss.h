@@ -36,6 +36,8 @@ struct LossValue
   torch::Tensor total;     ///< scalar to minimise
   double similarity = 0.0; ///< final-iteration 1 - MS-SSIM
   double smoothness = 0.0; ///< final-iteration smoothness
+  double featureMatching = 0.0; ///< the trainer's warp-pair terms, when used (see TrainingOptions)
+  double warpFlowError = 0.0;
 };
 
 /** Loss of one direction over the GRU iterations: sum_i w_i [1 - MSSSIM(fixed, STN(u_i, moving))

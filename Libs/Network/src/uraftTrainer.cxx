@@ -1,5 +1,6 @@
 #include "uraftTrainer.h"
 
+#include "uraftFeatureMatchingLoss.h"
 #include "uraftImagePreprocessing.h"
 #include "uraftSpatialTransformer.h"
 
@@ -17,7 +18,7 @@ Normalize(const torch::Tensor & images, const Model & model)
   return NormalizeIntensity(images, model.metadata.normalization);
 }
 
-const char * const LogHeader = "step,loss,similarity,smoothness,learning_rate,validation_epe,seconds";
+const char * const LogHeader = "step,loss,similarity,smoothness,learning_rate,validation_epe,seconds,feature_matching,warp_flow_error";
 
 /** Drops the log lines of steps after `lastStep`: a run stopped after its last checkpoint repeats them. */
 void
@@ -38,6 +39,21 @@ TruncateLog(const std::filesystem::path & log, int64_t lastStep)
   {
     out << line << '\n';
   }
+}
+
+/** RAFT's supervised sequence loss: mean |u_i - u| over the iterations with weights gamma^(N-1-i). */
+torch::Tensor
+SequenceFlowError(const std::vector<torch::Tensor> & flows, const torch::Tensor & trueFlow, double gamma)
+{
+  auto total = torch::zeros({}, trueFlow.options());
+  double weights = 0.0;
+  for (size_t i = 0; i < flows.size(); ++i)
+  {
+    const double weight = std::pow(gamma, static_cast<double>(flows.size() - 1 - i));
+    total = total + weight * (flows[i] - trueFlow).abs().mean();
+    weights += weight;
+  }
+  return total / weights;
 }
 
 } // namespace
@@ -175,6 +191,10 @@ Trainer::Step(const TrainingSample & raw)
     auto cycle = DirectionalLoss(backward.flows, moving, fixedPrime, m_Options.loss);
     value.total = 0.5 * (value.total + cycle.total);
   }
+  if (m_Options.featureMatchingWeight > 0.0 || m_Options.warpFlowWeight > 0.0)
+  {
+    AddWarpPairTerms(raw.fixed, value);
+  }
 
   for (auto & group : m_Optimizer->param_groups())
   {
@@ -217,6 +237,35 @@ Trainer::PerturbedStart(const torch::Tensor & fixed)
   }
   const double amplitude = m_Options.perturbedStartAmplitude * unit(m_Random);
   return RandomSmoothFlow(fixed.size(0), fixed.size(2), fixed.size(3), amplitude, m_Random).to(fixed.options());
+}
+
+void
+Trainer::AddWarpPairTerms(const torch::Tensor & images, LossValue & value)
+{
+  // images(x + u(x)) is the fixed image of a pair whose moving image is `images`, with the known flow u.
+  const auto flow =
+    RandomSmoothFlow(images.size(0), images.size(2), images.size(3), m_Options.warpPairAmplitude, m_Random)
+      .to(images.options());
+  AugmentationOptions augmentation = m_Options.augmentation;
+  augmentation.speckleStandardDeviation = m_Options.warpPairSpeckle;
+  const auto pair = Augment(TrainingSample{ WarpImage(images, flow), images, flow }, m_Random, augmentation);
+  const auto fixed = Normalize(pair.fixed, m_Model);
+  const auto movingFeatures = m_Model.network->EncodeMoving(Normalize(pair.moving, m_Model));
+
+  const bool flowTerm = m_Options.warpFlowWeight > 0.0;
+  // The context network is only needed for a flow.
+  const FixedImageEncoding encoding =
+    flowTerm ? m_Model.network->EncodeFixed(fixed) : FixedImageEncoding{ m_Model.network->EncodeMoving(fixed), {}, {} };
+  const auto matching = FeatureMatchingLoss(encoding.features, movingFeatures, pair.trueFlow);
+  value.featureMatching = matching.item<double>();
+  value.total = value.total + m_Options.featureMatchingWeight * matching;
+  if (flowTerm)
+  {
+    const auto prediction = m_Model.network->Refine(encoding, movingFeatures, m_Options.iterations, {}, true, 0.0);
+    const auto error = SequenceFlowError(prediction.flows, pair.trueFlow, m_Options.loss.gamma);
+    value.warpFlowError = error.item<double>();
+    value.total = value.total + m_Options.warpFlowWeight * error;
+  }
 }
 
 double
@@ -263,6 +312,8 @@ Trainer::Run(const std::function<void(const TrainingProgress &)> & onStep)
     progress.loss = value.total.item<double>();
     progress.similarity = value.similarity;
     progress.smoothness = value.smoothness;
+    progress.featureMatching = value.featureMatching;
+    progress.warpFlowError = value.warpFlowError;
     progress.learningRate = learningRate;
     const bool last = m_Step == m_Options.steps;
     if (m_Options.validationInterval > 0 && (m_Step % m_Options.validationInterval == 0 || last))
@@ -278,7 +329,7 @@ Trainer::Run(const std::function<void(const TrainingProgress &)> & onStep)
       {
         m_Log << progress.validationEPE;
       }
-      m_Log << ',' << progress.seconds << '\n';
+      m_Log << ',' << progress.seconds << ',' << progress.featureMatching << ',' << progress.warpFlowError << '\n';
       m_Log.flush();
     }
     if (!m_Options.checkpointDirectory.empty() && m_Options.checkpointInterval > 0 &&

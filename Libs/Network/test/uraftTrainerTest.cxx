@@ -23,6 +23,48 @@ ShiftedTexture(std::mt19937_64 & random)
   return { WarpImage(moving, flow), moving, flow };
 }
 
+/** Options of the short runs below: a few steps with three GRU iterations and no noise. */
+TrainingOptions
+ShortRunOptions()
+{
+  TrainingOptions options;
+  options.steps = 40;
+  options.iterations = 3;
+  options.warmupFraction = 0.1;
+  options.validationInterval = 0;
+  options.augmentation.speckleStandardDeviation = 0.0;
+  options.augmentation.swapProbability = 0.0;
+  return options;
+}
+
+/** Runs a fresh small network on one fixed sample and returns `value` of every step's progress. */
+std::vector<double>
+RunOnOneSample(const TrainingOptions & options, double TrainingProgress::*value)
+{
+  at::set_num_threads(2);
+  torch::manual_seed(4);
+  Model model;
+  model.network = RAFT(RAFTConfiguration::For(RAFTVariant::Small));
+  std::mt19937_64 fixedRandom(9);
+  const auto sample = ShiftedTexture(fixedRandom);
+  Trainer trainer(model, options, [&](std::mt19937_64 &) { return sample; }, { sample });
+  std::vector<double> values;
+  trainer.Run([&](const TrainingProgress & progress) { values.push_back(progress.*value); });
+  return values;
+}
+
+/** Mean of `count` values from `first`. */
+double
+MeanOf(const std::vector<double> & values, size_t first, size_t count)
+{
+  double sum = 0.0;
+  for (size_t i = first; i < first + count; ++i)
+  {
+    sum += values.at(i);
+  }
+  return sum / static_cast<double>(count);
+}
+
 } // namespace
 
 TEST(OneCycleLearningRate, RisesThenFalls)
@@ -35,28 +77,10 @@ TEST(OneCycleLearningRate, RisesThenFalls)
 
 TEST(Trainer, AFewStepsOnATinyCropLowerTheLoss)
 {
-  at::set_num_threads(2);
-  torch::manual_seed(4);
-  Model model;
-  model.network = RAFT(RAFTConfiguration::For(RAFTVariant::Small));
-  TrainingOptions options;
-  options.steps = 40;
-  options.iterations = 3;
-  options.learningRate = 4e-4;
-  options.warmupFraction = 0.1;
-  options.validationInterval = 0;
-  options.augmentation.speckleStandardDeviation = 0.0;
-  options.augmentation.swapProbability = 0.0;
-  std::mt19937_64 fixedRandom(9);
-  const auto sample = ShiftedTexture(fixedRandom);
-  Trainer trainer(model, options, [&](std::mt19937_64 &) { return sample; }, { sample });
-
-  std::vector<double> losses;
-  trainer.Run([&](const TrainingProgress & progress) { losses.push_back(progress.loss); });
+  TrainingOptions options = ShortRunOptions();
+  const auto losses = RunOnOneSample(options, &TrainingProgress::loss);
   ASSERT_EQ(losses.size(), 40u);
-  const double first = (losses[0] + losses[1] + losses[2]) / 3.0;
-  const double last = (losses[37] + losses[38] + losses[39]) / 3.0;
-  EXPECT_LT(last, 0.8 * first) << "first " << first << " last " << last;
+  EXPECT_LT(MeanOf(losses, 37, 3), 0.8 * MeanOf(losses, 0, 3));
 }
 
 TEST(RandomSmoothFlow, IsBoundedSmoothAndReproducible)
@@ -75,34 +99,34 @@ TEST(RandomSmoothFlow, IsBoundedSmoothAndReproducible)
 
 TEST(Trainer, LearnsToCorrectPerturbedStarts)
 {
-  at::set_num_threads(2);
-  torch::manual_seed(4);
-  Model model;
-  model.network = RAFT(RAFTConfiguration::For(RAFTVariant::Small));
-  TrainingOptions options;
-  options.steps = 40;
-  options.iterations = 3;
-  options.warmupFraction = 0.1;
-  options.validationInterval = 0;
+  TrainingOptions options = ShortRunOptions();
   options.perturbedStartFraction = 1.0;
   options.perturbedStartAmplitude = 3.0;
-  options.augmentation.speckleStandardDeviation = 0.0;
-  options.augmentation.swapProbability = 0.0;
-  std::mt19937_64 fixedRandom(9);
-  const auto sample = ShiftedTexture(fixedRandom);
-  Trainer trainer(model, options, [&](std::mt19937_64 &) { return sample; }, { sample });
-
-  std::vector<double> losses;
-  trainer.Run([&](const TrainingProgress & progress) { losses.push_back(progress.loss); });
+  const auto losses = RunOnOneSample(options, &TrainingProgress::loss);
   ASSERT_EQ(losses.size(), 40u);
-  double first = 0.0;
-  double last = 0.0;
-  for (int i = 0; i < 5; ++i)
-  {
-    first += losses[i];
-    last += losses[35 + i];
-  }
-  EXPECT_LT(last, 0.8 * first) << "first " << first / 5 << " last " << last / 5;
+  EXPECT_LT(MeanOf(losses, 35, 5), 0.8 * MeanOf(losses, 0, 5));
+}
+
+TEST(Trainer, FeatureMatchingTeachesTheEncoderToFindTheKnownMatch)
+{
+  TrainingOptions options = ShortRunOptions();
+  options.featureMatchingWeight = 1.0;
+  options.warpPairAmplitude = 8.0;
+  const auto matching = RunOnOneSample(options, &TrainingProgress::featureMatching);
+  ASSERT_EQ(matching.size(), 40u);
+  EXPECT_GT(MeanOf(matching, 0, 5), 0.0);
+  EXPECT_LT(MeanOf(matching, 35, 5), 0.8 * MeanOf(matching, 0, 5));
+}
+
+TEST(Trainer, WarpFlowTermTeachesTheFlowOfWarpPairs)
+{
+  TrainingOptions options = ShortRunOptions();
+  options.warpFlowWeight = 1.0;
+  options.warpPairAmplitude = 4.0;
+  const auto errors = RunOnOneSample(options, &TrainingProgress::warpFlowError);
+  ASSERT_EQ(errors.size(), 40u);
+  EXPECT_GT(MeanOf(errors, 0, 5), 0.0);
+  EXPECT_LT(MeanOf(errors, 35, 5), 0.8 * MeanOf(errors, 0, 5));
 }
 
 TEST(Trainer, ResumesFromItsCheckpoint)

@@ -123,6 +123,10 @@ main(int argc, char * argv[])
     options.loss.cyclic = a.GetBool("cyclicLoss");
     options.perturbedStartFraction = a.GetDouble("perturbedStartFraction");
     options.perturbedStartAmplitude = a.GetDouble("perturbedStartAmplitude");
+    options.featureMatchingWeight = a.GetDouble("featureMatchingWeight");
+    options.warpFlowWeight = a.GetDouble("warpFlowWeight");
+    options.warpPairAmplitude = a.GetDouble("warpPairAmplitude");
+    options.warpPairSpeckle = a.GetDouble("warpPairSpeckle");
     options.validationInterval = a.GetInt("validationInterval");
     options.checkpointInterval = a.GetInt("checkpointInterval");
     options.checkpointDirectory = a.HasValue("checkpointDirectory") ? a.GetString("checkpointDirectory") : "";

@@ -162,6 +162,38 @@
       <default>4</default>
       <constraints><minimum>0</minimum><maximum>64</maximum></constraints>
     </double>
+    <double>
+      <name>featureMatchingWeight</name>
+      <label>Feature-matching weight</label>
+      <longflag>featureMatchingWeight</longflag>
+      <description><![CDATA[Weight of a contrastive term on warp pairs (each fixed image and its warp by a random smooth flow, augmented independently): the softmax of their all-pairs feature correlation is trained to peak at the known match. The correspondence comes from the warp, not from labels. 0 disables it]]></description>
+      <default>0</default>
+      <constraints><minimum>0</minimum><maximum>100</maximum></constraints>
+    </double>
+    <double>
+      <name>warpFlowWeight</name>
+      <label>Warp-pair flow weight</label>
+      <longflag>warpFlowWeight</longflag>
+      <description><![CDATA[Weight of RAFT's L1 sequence loss between the flow estimated on a warp pair and the warp that made it. 0 disables it]]></description>
+      <default>0</default>
+      <constraints><minimum>0</minimum><maximum>100</maximum></constraints>
+    </double>
+    <double>
+      <name>warpPairAmplitude</name>
+      <label>Warp-pair amplitude</label>
+      <longflag>warpPairAmplitude</longflag>
+      <description><![CDATA[Largest component of the random smooth warp of a warp pair, pixels]]></description>
+      <default>12</default>
+      <constraints><minimum>0</minimum><maximum>64</maximum></constraints>
+    </double>
+    <double>
+      <name>warpPairSpeckle</name>
+      <label>Warp-pair speckle</label>
+      <longflag>warpPairSpeckle</longflag>
+      <description><![CDATA[Standard deviation of the multiplicative noise of each image of a warp pair, standing in for the speckle decorrelation of real motion]]></description>
+      <default>0.25</default>
+      <constraints><minimum>0</minimum><maximum>2</maximum></constraints>
+    </double>
     <integer>
       <name>seed</name>
       <label>Seed</label>
