@@ -36,8 +36,8 @@ struct LossValue
   torch::Tensor total;     ///< scalar to minimise
   double similarity = 0.0; ///< final-iteration 1 - MS-SSIM
   double smoothness = 0.0; ///< final-iteration smoothness
-  double featureMatching = 0.0; ///< the trainer's warp-pair terms, when used (see TrainingOptions)
-  double warpFlowError = 0.0;
+  double featureMatching = 0.0; ///< the trainer's warp-pair terms (see TrainingOptions), 0 when unused:
+  double warpFlowError = 0.0;   ///< FeatureMatchingLoss and the L1 flow error in pixels
 };
 
 /** Loss of one direction over the GRU iterations: sum_i w_i [1 - MSSSIM(fixed, STN(u_i, moving))
