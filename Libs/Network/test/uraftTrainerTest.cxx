@@ -53,16 +53,20 @@ RunOnOneSample(const TrainingOptions & options, double TrainingProgress::*value)
   return values;
 }
 
-/** Mean of `count` values from `first`. */
-double
-MeanOf(const std::vector<double> & values, size_t first, size_t count)
+/** Expects 40 per-step values, positive at first, whose last `window` average below 0.8 x the first `window`. */
+void
+ExpectFallsByAFifth(const std::vector<double> & values, size_t window)
 {
-  double sum = 0.0;
-  for (size_t i = first; i < first + count; ++i)
+  ASSERT_EQ(values.size(), 40u);
+  double first = 0.0;
+  double last = 0.0;
+  for (size_t i = 0; i < window; ++i)
   {
-    sum += values.at(i);
+    first += values[i] / static_cast<double>(window);
+    last += values[values.size() - window + i] / static_cast<double>(window);
   }
-  return sum / static_cast<double>(count);
+  EXPECT_GT(first, 0.0);
+  EXPECT_LT(last, 0.8 * first) << "first " << first << " last " << last;
 }
 
 } // namespace
@@ -77,10 +81,7 @@ TEST(OneCycleLearningRate, RisesThenFalls)
 
 TEST(Trainer, AFewStepsOnATinyCropLowerTheLoss)
 {
-  TrainingOptions options = ShortRunOptions();
-  const auto losses = RunOnOneSample(options, &TrainingProgress::loss);
-  ASSERT_EQ(losses.size(), 40u);
-  EXPECT_LT(MeanOf(losses, 37, 3), 0.8 * MeanOf(losses, 0, 3));
+  ExpectFallsByAFifth(RunOnOneSample(ShortRunOptions(), &TrainingProgress::loss), 3);
 }
 
 TEST(RandomSmoothFlow, IsBoundedSmoothAndReproducible)
@@ -102,9 +103,7 @@ TEST(Trainer, LearnsToCorrectPerturbedStarts)
   TrainingOptions options = ShortRunOptions();
   options.perturbedStartFraction = 1.0;
   options.perturbedStartAmplitude = 3.0;
-  const auto losses = RunOnOneSample(options, &TrainingProgress::loss);
-  ASSERT_EQ(losses.size(), 40u);
-  EXPECT_LT(MeanOf(losses, 35, 5), 0.8 * MeanOf(losses, 0, 5));
+  ExpectFallsByAFifth(RunOnOneSample(options, &TrainingProgress::loss), 5);
 }
 
 TEST(Trainer, FeatureMatchingTeachesTheEncoderToFindTheKnownMatch)
@@ -112,10 +111,7 @@ TEST(Trainer, FeatureMatchingTeachesTheEncoderToFindTheKnownMatch)
   TrainingOptions options = ShortRunOptions();
   options.featureMatchingWeight = 1.0;
   options.warpPairAmplitude = 8.0;
-  const auto matching = RunOnOneSample(options, &TrainingProgress::featureMatching);
-  ASSERT_EQ(matching.size(), 40u);
-  EXPECT_GT(MeanOf(matching, 0, 5), 0.0);
-  EXPECT_LT(MeanOf(matching, 35, 5), 0.8 * MeanOf(matching, 0, 5));
+  ExpectFallsByAFifth(RunOnOneSample(options, &TrainingProgress::featureMatching), 5);
 }
 
 TEST(Trainer, WarpFlowTermTeachesTheFlowOfWarpPairs)
@@ -123,10 +119,7 @@ TEST(Trainer, WarpFlowTermTeachesTheFlowOfWarpPairs)
   TrainingOptions options = ShortRunOptions();
   options.warpFlowWeight = 1.0;
   options.warpPairAmplitude = 4.0;
-  const auto errors = RunOnOneSample(options, &TrainingProgress::warpFlowError);
-  ASSERT_EQ(errors.size(), 40u);
-  EXPECT_GT(MeanOf(errors, 0, 5), 0.0);
-  EXPECT_LT(MeanOf(errors, 35, 5), 0.8 * MeanOf(errors, 0, 5));
+  ExpectFallsByAFifth(RunOnOneSample(options, &TrainingProgress::warpFlowError), 5);
 }
 
 TEST(Trainer, ResumesFromItsCheckpoint)
