@@ -38,11 +38,7 @@ FeatureMatchingLoss(const torch::Tensor & fixedFeatures, const torch::Tensor & m
   const auto x = matches.select(3, 0);
   const auto y = matches.select(3, 1);
   const auto inside = (x >= 0) & (x <= width - 1) & (y >= 0) & (y <= height - 1);
-  const auto grid =
-    torch::stack({ x * (2.0 / std::max<int64_t>(width - 1, 1)) - 1.0, y * (2.0 / std::max<int64_t>(height - 1, 1)) - 1.0 }, -1);
-  const auto logLikelihood =
-    F::grid_sample(logProbability, grid, F::GridSampleFuncOptions().mode(torch::kBilinear).align_corners(true))
-      .reshape_as(inside);
+  const auto logLikelihood = BilinearSample(logProbability, matches).reshape_as(inside);
   const auto counted = inside.to(logLikelihood.dtype());
   return -(logLikelihood * counted).sum() / counted.sum().clamp_min(1.0);
 }
