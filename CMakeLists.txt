@@ -45,6 +45,17 @@ if(BUILD_TESTING)
 endif()
 find_package(benchmark QUIET)
 
+# LibTorch allocates and frees a large tensor for nearly every operation; glibc returns those blocks to the system
+# and page-faults them back in, which made an encoder pass 4x slower. jemalloc keeps them for reuse. Off for
+# sanitizer builds, whose allocator must stay the sanitizer's.
+option(URAFT_USE_JEMALLOC "Link the executables with jemalloc (Debian libjemalloc-dev)" ON)
+if(URAFT_USE_JEMALLOC)
+  find_library(URAFT_JEMALLOC_LIBRARY NAMES jemalloc)
+  if(NOT URAFT_JEMALLOC_LIBRARY)
+    message(FATAL_ERROR "jemalloc not found: install libjemalloc-dev or configure with -DURAFT_USE_JEMALLOC=OFF")
+  endif()
+endif()
+
 # ---- Project-wide helpers
 option(URAFT_WARNINGS_AS_ERRORS "Treat compiler warnings as errors" OFF)
 
@@ -53,6 +64,15 @@ function(uraft_target_warnings target)
   target_compile_options(${target} PRIVATE -Wall -Wextra -Wpedantic -Wno-unused-parameter)
   if(URAFT_WARNINGS_AS_ERRORS)
     target_compile_options(${target} PRIVATE -Werror)
+  endif()
+endfunction()
+
+# Links an executable with the project's allocator (see URAFT_USE_JEMALLOC) and its warnings.
+function(uraft_executable_defaults target)
+  uraft_target_warnings(${target})
+  if(URAFT_USE_JEMALLOC)
+    # --no-as-needed: jemalloc must be loaded to replace malloc even where no symbol is named directly.
+    target_link_libraries(${target} PRIVATE "-Wl,--push-state,--no-as-needed" "${URAFT_JEMALLOC_LIBRARY}" "-Wl,--pop-state")
   endif()
 endfunction()
 
@@ -70,7 +90,7 @@ function(uraft_add_cli_module name)
   add_executable(${name} ${name}.cxx ${ARG_SOURCES} "${header}")
   target_include_directories(${name} PRIVATE "${CMAKE_CURRENT_BINARY_DIR}")
   target_link_libraries(${name} PRIVATE URAFTCommandLine ${ARG_LIBRARIES})
-  uraft_target_warnings(${name})
+  uraft_executable_defaults(${name})
   add_custom_command(TARGET ${name} POST_BUILD
     COMMAND ${CMAKE_COMMAND} -E copy_if_different "${xml}" "$<TARGET_FILE_DIR:${name}>/${name}.xml")
   install(TARGETS ${name} RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
@@ -85,7 +105,7 @@ function(uraft_add_gtest name)
   target_compile_definitions(${name} PRIVATE
     URAFT_BINARY_DIR="${PROJECT_BINARY_DIR}" URAFT_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
     URAFT_SHARED_DATA_DIR="${URAFT_SHARED_DATA_DIR}")
-  uraft_target_warnings(${name})
+  uraft_executable_defaults(${name})
   set(labels ${ARG_LABELS})
   if(NOT labels)
     set(labels unit)

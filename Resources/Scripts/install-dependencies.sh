@@ -9,6 +9,8 @@ packages=(
   libeigen3-dev
   libopencv-dev                   # OpenCV 4.6: DIS/Farneback flow, video I/O
   libtorch-dev                    # LibTorch 1.13 (CPU)
+  libjemalloc-dev                 # allocator that keeps LibTorch's freed tensors for reuse
+  libopenblas0-openmp             # optimised BLAS for LibTorch's matrix products (the default is the reference BLAS)
   libpugixml-dev                  # module descriptions
   libgtest-dev libgmock-dev libbenchmark-dev
 )

@@ -38,5 +38,5 @@ set_tests_properties(URAFTBenchmarkRecordingsSmoke PROPERTIES LABELS "SharedData
 if(benchmark_FOUND)
   add_executable(URAFTMicroBenchmarks URAFTMicroBenchmarks.cxx)
   target_link_libraries(URAFTMicroBenchmarks PRIVATE URAFTNetwork benchmark::benchmark)
-  uraft_target_warnings(URAFTMicroBenchmarks)
+  uraft_executable_defaults(URAFTMicroBenchmarks)
 endif()

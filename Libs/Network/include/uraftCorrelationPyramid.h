@@ -9,7 +9,9 @@ namespace uraft
 {
 
 /** RAFT's all-pairs correlation volume with an average-pooled pyramid over the moving image's axes.
- *  Memory grows with the square of the feature-map size: (H W)^2 values at the finest level. */
+ *  Memory grows with the square of the feature-map size: (H W)^2 values at the finest level.
+ *  Correlation is linear in the moving features, so each coarser level correlates with average-pooled moving
+ *  features: the same values as pooling the volume, at a fraction of its cost. */
 class CorrelationPyramid
 {
 public:
@@ -28,6 +30,10 @@ private:
   int m_Radius;
   int64_t m_Batch, m_Height, m_Width;
 };
+
+/** RAFT's all-pairs correlation: the dot product of every fixed feature vector (N, D, h, w) with every moving one
+ *  (N, D, h', w'), divided by sqrt(D). Returns (N, h w, h' w'). */
+torch::Tensor AllPairsCorrelation(const torch::Tensor & fixedFeatures, const torch::Tensor & movingFeatures);
 
 /** Bilinear sampling of `image` (N, C, H, W) at pixel coordinates `grid` (N, h, w, 2; x then y), zero outside. */
 torch::Tensor BilinearSample(const torch::Tensor & image, const torch::Tensor & grid);

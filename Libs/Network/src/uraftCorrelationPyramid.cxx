@@ -29,6 +29,21 @@ CoordinateGrid(int64_t batch, int64_t height, int64_t width, const torch::Tensor
   return torch::stack({ grids[1], grids[0] }, 0).unsqueeze(0).expand({ batch, 2, height, width });
 }
 
+torch::Tensor
+AllPairsCorrelation(const torch::Tensor & fixedFeatures, const torch::Tensor & movingFeatures)
+{
+  const auto batch = fixedFeatures.size(0);
+  const auto dimension = fixedFeatures.size(1);
+  // Scaling the smaller operand and a contiguous (N, h w, D) layout keep the product on BLAS's fast path: several
+  // times faster than scaling the (h w)^2 result of a transposed view.
+  auto fixed = (fixedFeatures / std::sqrt(static_cast<double>(dimension)))
+                 .reshape({ batch, dimension, fixedFeatures.size(2) * fixedFeatures.size(3) })
+                 .transpose(1, 2)
+                 .contiguous();
+  auto moving = movingFeatures.reshape({ batch, dimension, movingFeatures.size(2) * movingFeatures.size(3) });
+  return torch::matmul(fixed, moving);
+}
+
 CorrelationPyramid::CorrelationPyramid(const torch::Tensor & fixedFeatures,
                                        const torch::Tensor & movingFeatures,
                                        int levels,
@@ -38,16 +53,15 @@ CorrelationPyramid::CorrelationPyramid(const torch::Tensor & fixedFeatures,
   , m_Height(fixedFeatures.size(2))
   , m_Width(fixedFeatures.size(3))
 {
-  const auto dimension = fixedFeatures.size(1);
-  auto fixed = fixedFeatures.reshape({ m_Batch, dimension, m_Height * m_Width });
-  auto moving = movingFeatures.reshape({ m_Batch, dimension, m_Height * m_Width });
-  auto volume = torch::matmul(fixed.transpose(1, 2), moving) / std::sqrt(static_cast<double>(dimension));
-  volume = volume.reshape({ m_Batch * m_Height * m_Width, 1, m_Height, m_Width });
-  m_Levels.push_back(volume);
-  for (int level = 1; level < levels; ++level)
+  auto moving = movingFeatures;
+  for (int level = 0; level < levels; ++level)
   {
-    volume = F::avg_pool2d(volume, F::AvgPool2dFuncOptions(2).stride(2));
-    m_Levels.push_back(volume);
+    if (level > 0)
+    {
+      moving = F::avg_pool2d(moving, F::AvgPool2dFuncOptions(2).stride(2));
+    }
+    m_Levels.push_back(AllPairsCorrelation(fixedFeatures, moving)
+                         .reshape({ m_Batch * m_Height * m_Width, 1, moving.size(2), moving.size(3) }));
   }
 }
 

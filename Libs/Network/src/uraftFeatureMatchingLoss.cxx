@@ -3,8 +3,6 @@
 #include "uraftCorrelationPyramid.h"
 #include "uraftRAFT.h"
 
-#include <cmath>
-
 namespace uraft
 {
 
@@ -16,7 +14,6 @@ FeatureMatchingLoss(const torch::Tensor & fixedFeatures, const torch::Tensor & m
   TORCH_CHECK(fixedFeatures.dim() == 4 && fixedFeatures.sizes() == movingFeatures.sizes(),
               "fixed and moving features must be (N, D, h, w) of one size");
   const auto batch = fixedFeatures.size(0);
-  const auto dimension = fixedFeatures.size(1);
   const auto height = fixedFeatures.size(2);
   const auto width = fixedFeatures.size(3);
   TORCH_CHECK(flow.dim() == 4 && flow.size(0) == batch && flow.size(1) == 2 && flow.size(2) == 8 * height &&
@@ -25,10 +22,7 @@ FeatureMatchingLoss(const torch::Tensor & fixedFeatures, const torch::Tensor & m
   const auto cells = height * width;
 
   // (N, fixed cells, moving cells) as RAFT's correlation volume, then log-probabilities over the moving cells.
-  const auto correlation =
-    torch::matmul(fixedFeatures.reshape({ batch, dimension, cells }).transpose(1, 2),
-                  movingFeatures.reshape({ batch, dimension, cells })) /
-    std::sqrt(static_cast<double>(dimension));
+  const auto correlation = AllPairsCorrelation(fixedFeatures, movingFeatures);
   const auto logProbability = F::log_softmax(correlation, 2).reshape({ batch * cells, 1, height, width });
 
   // Bilinear sampling of the log-probabilities at the true match is the cross-entropy with a bilinear target.

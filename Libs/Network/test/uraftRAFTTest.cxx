@@ -74,6 +74,20 @@ TEST(CorrelationPyramid, CentreOfTheWindowIsTheScaledDotProduct)
   EXPECT_TRUE(torch::allclose(lookup.select(1, 5).slice(2, 0, 7), shifted[0], 1e-4, 1e-5));
 }
 
+TEST(CorrelationPyramid, CoarseLevelsEqualThePooledVolume)
+{
+  torch::manual_seed(2);
+  auto a = torch::randn({ 1, 16, 8, 8 });
+  auto b = torch::randn({ 1, 16, 8, 8 });
+  const auto pooled = torch::nn::functional::avg_pool2d(AllPairsCorrelation(a, b).reshape({ 64, 1, 8, 8 }),
+                                                        torch::nn::functional::AvgPool2dFuncOptions(2).stride(2));
+  // Every fixed pixel looks up moving position x = 2, y = 4: cell (1, 2) of level 1, whose window centre is index 9 + 4.
+  auto coordinates = torch::stack({ torch::full({ 8, 8 }, 2.0), torch::full({ 8, 8 }, 4.0) }).unsqueeze(0);
+  const auto lookup = CorrelationPyramid(a, b, 2, 1).Lookup(coordinates);
+  const auto expected = pooled.index({ torch::indexing::Slice(), 0, 2, 1 }).reshape({ 8, 8 });
+  EXPECT_TRUE(torch::allclose(lookup.select(1, 13)[0], expected, 1e-4, 1e-5));
+}
+
 TEST(CorrelationPyramid, MemoryGrowsWithTheSquareOfThePixelCount)
 {
   const double small = CorrelationPyramid::MemoryBytes(1, 32, 32, 4);
