@@ -31,6 +31,7 @@ if(BUILD_TESTING)
       test/uraftModelFileTest.cxx
       test/uraftModelDiagnosticsTest.cxx
       test/uraftFlowEstimatorTest.cxx
+      test/uraftImagePreprocessingTest.cxx
       test/uraftTrainerTest.cxx
       test/uraftOnDemandCorrelationTest.cxx
     LIBRARIES URAFTNetwork)

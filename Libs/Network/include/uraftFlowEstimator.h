@@ -40,6 +40,7 @@ public:
   /** Bytes of correlation memory a frame of this size (before padding) needs in the current mode. */
   double CorrelationMemoryBytes(int64_t height, int64_t width) const;
 
+  /** Registers moving to fixed; the fixed image's encoding is reused while the same fixed image comes again. */
   torch::Tensor Estimate(const torch::Tensor & fixed, const torch::Tensor & moving, const torch::Tensor & initialFlow = {});
 
   /** For sequences: encodes the reference once; EstimateToReference then only encodes each moving frame. */
@@ -65,6 +66,7 @@ private:
   FixedImageEncoding m_Reference;
   Padding m_ReferencePadding;
   std::vector<int64_t> m_ReferenceSize;
+  torch::Tensor m_ReferenceImage; ///< the encoded reference as given (float), to recognise it again
 };
 
 } // namespace uraft

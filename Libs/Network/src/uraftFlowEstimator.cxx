@@ -120,7 +120,13 @@ FlowEstimator::PrepareFlow(const torch::Tensor & flow) const
 torch::Tensor
 FlowEstimator::Estimate(const torch::Tensor & fixed, const torch::Tensor & moving, const torch::Tensor & initialFlow)
 {
-  SetReference(fixed);
+  // Sequences register every frame to one reference through per-frame filters: encode it only when it changes.
+  const bool sameReference = m_ReferenceImage.defined() && m_ReferenceImage.sizes() == fixed.sizes() &&
+                             torch::equal(m_ReferenceImage, fixed.to(torch::kFloat));
+  if (!sameReference)
+  {
+    SetReference(fixed);
+  }
   return EstimateToReference(moving, initialFlow);
 }
 
@@ -131,6 +137,7 @@ FlowEstimator::SetReference(const torch::Tensor & fixed)
   auto batch = Prepare(fixed, m_ReferencePadding);
   m_Reference = m_Model.network->EncodeFixed(batch);
   m_ReferenceSize = { fixed.size(0), fixed.size(1) };
+  m_ReferenceImage = fixed.to(torch::kFloat).clone();
 }
 
 torch::Tensor

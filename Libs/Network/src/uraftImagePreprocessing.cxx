@@ -1,9 +1,35 @@
 #include "uraftImagePreprocessing.h"
 
+#include <algorithm>
+#include <cmath>
+#include <vector>
+
 namespace uraft
 {
 
 namespace F = torch::nn::functional;
+
+namespace
+{
+
+/** The q-quantile (q in [0, 1]) with linear interpolation between order statistics, as torch::quantile, found by
+ *  selection: torch::quantile sorts, which took a third of a 256 x 256 frame's inference. Reorders `values`. */
+double
+Quantile(std::vector<float> & values, double q)
+{
+  const double position = q * static_cast<double>(values.size() - 1);
+  const auto lower = static_cast<std::ptrdiff_t>(std::floor(position));
+  std::nth_element(values.begin(), values.begin() + lower, values.end());
+  const double below = values[lower];
+  if (lower + 1 >= static_cast<std::ptrdiff_t>(values.size()))
+  {
+    return below;
+  }
+  const double above = *std::min_element(values.begin() + lower + 1, values.end());
+  return below + (position - static_cast<double>(lower)) * (above - below);
+}
+
+} // namespace
 
 torch::Tensor
 NormalizeIntensity(const torch::Tensor & images, const IntensityNormalization & normalization)
@@ -24,9 +50,10 @@ NormalizeIntensity(const torch::Tensor & images, const IntensityNormalization & 
     }
     // A strided subsample keeps the percentile cheap on large frames.
     const int64_t stride = std::max<int64_t>(1, values.numel() / 65536);
-    auto sample = values.slice(0, 0, values.numel(), stride);
-    lowerQuantile[i] = torch::quantile(sample, normalization.lowerPercentile / 100.0);
-    upperQuantile[i] = torch::quantile(sample, normalization.upperPercentile / 100.0);
+    const auto sample = values.slice(0, 0, values.numel(), stride).to(torch::kCPU).contiguous();
+    std::vector<float> buffer(sample.data_ptr<float>(), sample.data_ptr<float>() + sample.numel());
+    lowerQuantile[i] = Quantile(buffer, normalization.lowerPercentile / 100.0);
+    upperQuantile[i] = Quantile(buffer, normalization.upperPercentile / 100.0);
   }
   auto range = upperQuantile - lowerQuantile;
   auto scale = torch::where(range > 1e-6, 2.0 / range, torch::zeros_like(range));

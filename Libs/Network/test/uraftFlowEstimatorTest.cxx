@@ -55,6 +55,20 @@ TEST(FlowEstimator, ReusesTheReferenceAcrossFrames)
   EXPECT_TRUE(torch::allclose(viaReference, direct, 1e-5, 1e-5));
 }
 
+TEST(FlowEstimator, EstimateEncodesANewOrChangedFixedImageAgain)
+{
+  FlowEstimator reused(UntrainedModel());
+  auto reference = torch::rand({ 48, 48 });
+  auto frame = torch::rand({ 48, 48 });
+  const auto first = reused.Estimate(reference, frame);
+  EXPECT_TRUE(torch::equal(reused.Estimate(reference, frame), first));
+  // Changed in place: the cached encoding must not be used.
+  reference.mul_(0.5).add_(torch::rand({ 48, 48 }));
+  FlowEstimator fresh(UntrainedModel());
+  EXPECT_TRUE(torch::allclose(reused.Estimate(reference, frame), fresh.Estimate(reference, frame), 1e-5, 1e-5));
+  EXPECT_FALSE(torch::allclose(reused.Estimate(reference, frame), first, 1e-3, 1e-3));
+}
+
 TEST(FlowEstimator, MemoryBudgetRefusesHugeFramesClearly)
 {
   FlowEstimator estimator(UntrainedModel());
