@@ -46,8 +46,9 @@ endif()
 find_package(benchmark QUIET)
 
 # LibTorch allocates and frees a large tensor for nearly every operation; glibc returns those blocks to the system
-# and page-faults them back in, which made an encoder pass 4x slower. jemalloc keeps them for reuse. Off for
-# sanitizer builds, whose allocator must stay the sanitizer's.
+# and page-faults them back in, which made an encoder pass 4x slower. jemalloc, configured to keep them
+# (Libs/Common/src/uraftJemallocConfiguration.cxx), reuses them. Off for sanitizer builds, whose allocator must stay
+# the sanitizer's.
 option(URAFT_USE_JEMALLOC "Link the executables with jemalloc (Debian libjemalloc-dev)" ON)
 if(URAFT_USE_JEMALLOC)
   find_library(URAFT_JEMALLOC_LIBRARY NAMES jemalloc)
@@ -73,6 +74,9 @@ function(uraft_executable_defaults target)
   if(URAFT_USE_JEMALLOC)
     # --no-as-needed: jemalloc must be loaded to replace malloc even where no symbol is named directly.
     target_link_libraries(${target} PRIVATE "-Wl,--push-state,--no-as-needed" "${URAFT_JEMALLOC_LIBRARY}" "-Wl,--pop-state")
+    # Its settings, exported so that jemalloc finds them in place of its own default.
+    target_sources(${target} PRIVATE "${PROJECT_SOURCE_DIR}/Libs/Common/src/uraftJemallocConfiguration.cxx")
+    target_link_options(${target} PRIVATE "-Wl,--export-dynamic-symbol=malloc_conf")
   endif()
 endfunction()
 

@@ -48,7 +48,7 @@
     <integer>
       <name>iterations</name>
       <label>U-RAFT iterations</label>
-      <description><![CDATA[Refinement iterations of the networks; 0 uses each model's default.]]></description>
+      <description><![CDATA[Refinement iterations of the networks; 0 uses each model's default, and one iteration for the frames of a sequence that start from the previous frame's field (as RespiratoryMotionCompensation).]]></description>
       <longflag>iterations</longflag>
       <default>0</default>
       <constraints><minimum>0</minimum><maximum>100</maximum><step>1</step></constraints>

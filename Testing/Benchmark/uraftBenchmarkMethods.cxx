@@ -89,6 +89,7 @@ class URAFTMethod : public Method
 public:
   URAFTMethod(const std::filesystem::path & model, RAFTVariant variant, const MethodSettings & settings)
     : m_Estimator(LoadModel(model))
+    , m_Settings(settings)
   {
     if (m_Estimator.GetModel().metadata.variant != variant)
     {
@@ -96,7 +97,6 @@ public:
                                " network, not a " + ToString(variant) + " one");
     }
     SetNumberOfThreads(settings.threads);
-    m_Estimator.SetIterations(static_cast<int>(settings.iterations));
   }
 
   void Start(const Dataset &) override { m_Reference = nullptr; }
@@ -110,6 +110,8 @@ public:
       m_Reference = pair.fixed.GetPointer();
     }
     const torch::Tensor start = initial ? DisplacementFieldToFlow(initial) : torch::Tensor();
+    m_Estimator.SetIterations(
+      static_cast<int>(initial && m_Settings.iterations == 0 ? m_Settings.warmStartIterations : m_Settings.iterations));
     const auto flow = m_Estimator.EstimateToReference(ImageToTensor(pair.moving), start);
     return FlowToDisplacementField(flow, pair.fixed);
   }
@@ -118,6 +120,7 @@ public:
 
 private:
   FlowEstimator m_Estimator;
+  MethodSettings m_Settings;
   const ImageType * m_Reference = nullptr;
 };
 

@@ -27,7 +27,8 @@ struct MethodSettings
 {
   std::filesystem::path smallModel; ///< empty: the shipped model
   std::filesystem::path fullModel;  ///< empty: uraftFull is not available
-  unsigned iterations = 0;          ///< U-RAFT refinement iterations (0: the model's)
+  unsigned iterations = 0;          ///< U-RAFT refinement iterations (0: the model's, or warmStartIterations)
+  unsigned warmStartIterations = 1; ///< U-RAFT iterations from a warm start when `iterations` is 0 (as the pipeline)
   int threads = 2;
   std::filesystem::path scratchDirectory; ///< for elastix's files
 };

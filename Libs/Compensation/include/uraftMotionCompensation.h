@@ -44,9 +44,13 @@ struct CompensationParameters
   std::string modelFileName;
   /** uraft: a loaded network, shared by every frame's filter (loaded once from modelFileName when null). */
   std::shared_ptr<FlowEstimator> flowEstimator;
-  /** uraft: refinement iterations (0: the model's default); demons: iterations at every pyramid level
-   *  (0: demons.iterations). */
+  /** uraft: refinement iterations of every frame (0: the model's default, and warmStartIterations for the frames
+   *  that start from a neighbour's field); demons: iterations at every pyramid level (0: demons.iterations). */
   unsigned int iterations = 0;
+  /** uraft, when `iterations` is 0: refinement iterations of a frame that starts from its neighbour's field
+   *  (0: the model's default). From a warm start the shipped model is as accurate after one iteration as after
+   *  twelve, at a quarter of the time (Docs/Results.md). */
+  unsigned int warmStartIterations = 1;
   /** uraft: LibTorch threads (0: all cores). The demons use ITK's global default number of threads. */
   int threads = 0;
   /** Start each frame's registration from the previous frame's field (the neighbour on the reference's side):

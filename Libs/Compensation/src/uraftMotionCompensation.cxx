@@ -107,7 +107,8 @@ public:
         filter->SetInitialDisplacementField(initial);
       }
       filter->SetFlowEstimator(m_Estimator);
-      filter->SetNumberOfIterations(m_Parameters.iterations);
+      filter->SetNumberOfIterations(initial && m_Parameters.iterations == 0 ? m_Parameters.warmStartIterations
+                                                                             : m_Parameters.iterations);
       filter->SetNumberOfThreads(m_Parameters.threads);
       filter->Update();
       DisplacementFieldType::Pointer field = filter->GetOutput();

@@ -33,7 +33,12 @@ void
 SetNumberOfThreads(int threads)
 {
   const int available = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
-  at::set_num_threads(threads > 0 ? threads : available);
+  const int requested = threads > 0 ? threads : available;
+  // Setting the count, even to its current value, discards LibTorch's thread state and doubled a frame's time.
+  if (requested != at::get_num_threads())
+  {
+    at::set_num_threads(requested);
+  }
 }
 
 FlowEstimator::FlowEstimator(Model model, torch::Device device)

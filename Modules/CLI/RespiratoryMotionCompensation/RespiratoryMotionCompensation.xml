@@ -110,7 +110,7 @@
     <integer>
       <name>iterations</name>
       <label>Iterations</label>
-      <description><![CDATA[uraft: refinement iterations of the network; demons: iterations at every pyramid level. 0 uses the method's default.]]></description>
+      <description><![CDATA[uraft: refinement iterations of the network; demons: iterations at every pyramid level. 0 uses the method's default (uraft: the model's for the first frame, one for the frames that start from their neighbour's field).]]></description>
       <longflag>iterations</longflag>
       <default>0</default>
       <constraints>
