@@ -103,6 +103,9 @@ TEST(Trainer, LearnsToCorrectPerturbedStarts)
   TrainingOptions options = ShortRunOptions();
   options.perturbedStartFraction = 1.0;
   options.perturbedStartAmplitude = 3.0;
+  // Half the default peak rate: at the default, random starts can throw a 40-step run on one sample into large
+  // flows it does not leave again, depending on the last bits of the BLAS's sums (seen with OpenBLAS).
+  options.learningRate = 2e-4;
   ExpectFallsByAFifth(RunOnOneSample(options, &TrainingProgress::loss), 5);
 }
 
