@@ -1,9 +1,11 @@
 // Compiled into every executable linked with jemalloc (see uraft_executable_defaults), which reads this at start-up.
-// LibTorch frees and reallocates megabytes per operation; jemalloc's default return of freed pages to the system
-// made the kernel fault them back in constantly (1.3 million page faults and twice the time for a 240-frame
-// sequence). Keeping them costs nothing beyond the process's peak, which is reached anyway.
+// LibTorch frees and reallocates megabytes per operation. jemalloc's default hands decayed pages back with
+// MADV_DONTNEED, and the kernel faults them in again at the next allocation: 1.3 million page faults and twice the
+// time for a 240-frame sequence. Left lazily freed (MADV_FREE) instead, they are reused without a fault while the
+// kernel can still reclaim them under memory pressure. (Never decaying at all also avoids the faults but let
+// training, whose tensor sizes vary, grow by 60 MB a step.)
 extern "C"
 {
   extern const char * malloc_conf;
-  const char * malloc_conf = "dirty_decay_ms:-1,muzzy_decay_ms:-1";
+  const char * malloc_conf = "muzzy_decay_ms:-1";
 }

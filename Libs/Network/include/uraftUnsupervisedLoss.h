@@ -3,6 +3,7 @@
 
 #include <torch/torch.h>
 
+#include <functional>
 #include <vector>
 
 namespace uraft
@@ -21,6 +22,10 @@ torch::Tensor MultiScaleSSIM(const torch::Tensor & x, const torch::Tensor & y, i
 /** First-order smoothness: mean absolute difference of neighbouring flow vectors. With edgeAwareness > 0 each
  *  difference is weighted by exp(-edgeAwareness |dI|) of the fixed image, so motion may change at edges. */
 torch::Tensor Smoothness(const torch::Tensor & flow, const torch::Tensor & image = {}, double edgeAwareness = 0.0);
+
+/** RAFT's weighting over the GRU iterations: sum_i gamma^(N-1-i) term(i) / sum_i gamma^(N-1-i), i = 0..N-1,
+ *  so that the last iteration counts most. */
+torch::Tensor IterationWeightedMean(int iterations, double gamma, const std::function<torch::Tensor(int)> & term);
 
 struct UnsupervisedLossOptions
 {

@@ -45,15 +45,8 @@ TruncateLog(const std::filesystem::path & log, int64_t lastStep)
 torch::Tensor
 SequenceFlowError(const std::vector<torch::Tensor> & flows, const torch::Tensor & trueFlow, double gamma)
 {
-  auto total = torch::zeros({}, trueFlow.options());
-  double weights = 0.0;
-  for (size_t i = 0; i < flows.size(); ++i)
-  {
-    const double weight = std::pow(gamma, static_cast<double>(flows.size() - 1 - i));
-    total = total + weight * (flows[i] - trueFlow).abs().mean();
-    weights += weight;
-  }
-  return total / weights;
+  return IterationWeightedMean(
+    static_cast<int>(flows.size()), gamma, [&](int i) { return (flows[i] - trueFlow).abs().mean(); });
 }
 
 } // namespace

@@ -106,6 +106,21 @@ Smoothness(const torch::Tensor & flow, const torch::Tensor & image, double edgeA
   return dx.mean() + dy.mean();
 }
 
+torch::Tensor
+IterationWeightedMean(int iterations, double gamma, const std::function<torch::Tensor(int)> & term)
+{
+  TORCH_CHECK(iterations > 0, "no iteration to weight");
+  torch::Tensor total;
+  double weights = 0.0;
+  for (int i = 0; i < iterations; ++i)
+  {
+    const double weight = std::pow(gamma, iterations - 1 - i);
+    total = total.defined() ? total + weight * term(i) : weight * term(i);
+    weights += weight;
+  }
+  return total / weights;
+}
+
 LossValue
 DirectionalLoss(const std::vector<torch::Tensor> & flows,
                 const torch::Tensor & fixed,
@@ -117,23 +132,17 @@ DirectionalLoss(const std::vector<torch::Tensor> & flows,
   const auto fixedUnit = toUnitRange(fixed);
   const auto n = static_cast<int>(flows.size());
   LossValue value;
-  value.total = torch::zeros({}, fixed.options());
-  double weightSum = 0.0;
-  for (int i = 0; i < n; ++i)
-  {
-    const double weight = std::pow(options.gamma, n - 1 - i);
+  value.total = IterationWeightedMean(n, options.gamma, [&](int i) {
     auto warped = toUnitRange(WarpImage(moving, flows[i]));
     auto dissimilarity = 1.0 - MultiScaleSSIM(fixedUnit, warped, options.scales).mean();
     auto smoothness = Smoothness(flows[i], fixed, options.edgeAwareness);
-    value.total = value.total + weight * (dissimilarity + options.smoothnessWeight * smoothness);
-    weightSum += weight;
     if (i + 1 == n)
     {
       value.similarity = dissimilarity.item<double>();
       value.smoothness = smoothness.item<double>();
     }
-  }
-  value.total = value.total / weightSum;
+    return dissimilarity + options.smoothnessWeight * smoothness;
+  });
   return value;
 }
 

@@ -49,3 +49,11 @@ TEST(DirectionalLoss, IsLowerForTheTrueFlowThanForZero)
   auto atZero = DirectionalLoss({ torch::zeros_like(trueFlow) }, fixed, moving, options).total.item<double>();
   EXPECT_LT(atTruth, 0.5 * atZero);
 }
+
+TEST(IterationWeightedMean, WeighsTheLastIterationMost)
+{
+  // gamma 0.5 over terms 1, 2, 3: (0.25 x 1 + 0.5 x 2 + 1 x 3) / 1.75.
+  const auto mean = IterationWeightedMean(3, 0.5, [](int i) { return torch::full({}, i + 1.0); });
+  EXPECT_NEAR(mean.item<double>(), 4.25 / 1.75, 1e-6);
+  EXPECT_NEAR(IterationWeightedMean(1, 0.8, [](int) { return torch::full({}, 7.0); }).item<double>(), 7.0, 1e-6);
+}
