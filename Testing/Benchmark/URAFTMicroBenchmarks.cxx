@@ -139,7 +139,8 @@ UpdateStepSmall(benchmark::State & state)
 }
 
 /** A whole frame of a sequence at range(0) pixels: FlowEstimator::EstimateToReference with the reference encoded
- *  once (SetReference) and the previous flow as warm start; range(1) selects the correlation mode. */
+ *  once (SetReference) and the previous flow as warm start; range(1) selects the correlation mode, range(2) the
+ *  refinement iterations (12: the model default; 1: the pipeline's warm-started frames). */
 void
 WholeFrame(benchmark::State & state)
 {
@@ -148,7 +149,7 @@ WholeFrame(benchmark::State & state)
   const auto mode = static_cast<CorrelationMode>(state.range(1));
   Model model;
   model.network = RAFT(SmallConfiguration());
-  model.metadata.iterations = 12;
+  model.metadata.iterations = static_cast<int>(state.range(2));
   FlowEstimator estimator(model);
   estimator.SetCorrelationMode(mode);
   const auto reference = torch::rand({ size, size }) * 255;
@@ -160,7 +161,7 @@ WholeFrame(benchmark::State & state)
     flow = estimator.EstimateToReference(moving, flow);
     benchmark::DoNotOptimize(flow);
   }
-  state.SetLabel(ToString(mode));
+  state.SetLabel(ToString(mode) + ", " + std::to_string(state.range(2)) + " iterations");
   state.counters["frames/s"] = benchmark::Counter(static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
 }
 
@@ -192,8 +193,9 @@ BENCHMARK(CorrelationAllPairsLookup)->Arg(256)->Arg(512)->Unit(benchmark::kMilli
 BENCHMARK(CorrelationOnDemand)->Arg(256)->Arg(512)->Unit(benchmark::kMillisecond);
 BENCHMARK(UpdateStepSmall)->Arg(256)->Unit(benchmark::kMillisecond);
 BENCHMARK(WholeFrame)
-  ->Args({ 256, static_cast<int64_t>(CorrelationMode::AllPairs) })
-  ->Args({ 256, static_cast<int64_t>(CorrelationMode::OnDemand) })
+  ->Args({ 256, static_cast<int64_t>(CorrelationMode::AllPairs), 12 })
+  ->Args({ 256, static_cast<int64_t>(CorrelationMode::OnDemand), 12 })
+  ->Args({ 256, static_cast<int64_t>(CorrelationMode::AllPairs), 1 })
   ->Unit(benchmark::kMillisecond)
   ->UseRealTime();
 BENCHMARK(WholeFrameCold)->Arg(256)->Unit(benchmark::kMillisecond)->UseRealTime();
