@@ -99,20 +99,13 @@ public:
     SetNumberOfThreads(settings.threads);
   }
 
-  void Start(const Dataset &) override { m_Reference = nullptr; }
-
   DisplacementFieldType::Pointer Register(const RegistrationPair & pair, const DisplacementFieldType * initial) override
   {
-    // A sequence's pairs share one fixed image: it is encoded once (FlowEstimator::SetReference).
-    if (pair.fixed.GetPointer() != m_Reference)
-    {
-      m_Estimator.SetReference(ImageToTensor(pair.fixed));
-      m_Reference = pair.fixed.GetPointer();
-    }
+    // A sequence's pairs share one fixed image: FlowEstimator::Estimate encodes it once.
     const torch::Tensor start = initial ? DisplacementFieldToFlow(initial) : torch::Tensor();
     m_Estimator.SetIterations(
       static_cast<int>(initial && m_Settings.iterations == 0 ? m_Settings.warmStartIterations : m_Settings.iterations));
-    const auto flow = m_Estimator.EstimateToReference(ImageToTensor(pair.moving), start);
+    const auto flow = m_Estimator.Estimate(ImageToTensor(pair.fixed), ImageToTensor(pair.moving), start);
     return FlowToDisplacementField(flow, pair.fixed);
   }
 
@@ -121,7 +114,6 @@ public:
 private:
   FlowEstimator m_Estimator;
   MethodSettings m_Settings;
-  const ImageType * m_Reference = nullptr;
 };
 
 class DemonsMethod : public Method
