@@ -51,6 +51,9 @@ struct CompensationParameters
    *  (0: the model's default). From a warm start the shipped model is as accurate after one iteration as after
    *  twelve, at a quarter of the time (Docs/Results.md). */
   unsigned int warmStartIterations = 1;
+  /** uraft: subtract the network's estimate for the reference registered to itself from every frame's
+   *  (itk::URAFTImageRegistrationFilter::SetZeroMotionCalibration). */
+  bool zeroMotionCalibration = true;
   /** uraft: LibTorch threads (0: all cores). The demons use ITK's global default number of threads. */
   int threads = 0;
   /** Start each frame's registration from the previous frame's field (the neighbour on the reference's side):

@@ -109,6 +109,7 @@ public:
       filter->SetFlowEstimator(m_Estimator);
       filter->SetNumberOfIterations(initial && m_Parameters.iterations == 0 ? m_Parameters.warmStartIterations
                                                                              : m_Parameters.iterations);
+      filter->SetZeroMotionCalibration(m_Parameters.zeroMotionCalibration);
       filter->SetNumberOfThreads(m_Parameters.threads);
       filter->Update();
       DisplacementFieldType::Pointer field = filter->GetOutput();

@@ -37,6 +37,12 @@ public:
    *  mode needs memory linear in the frame size, which lets large frames pass the memory budget. */
   void SetCorrelationMode(CorrelationMode mode) { m_Model.network->SetCorrelationMode(mode); }
   CorrelationMode GetCorrelationMode() const { return m_Model.network->GetCorrelationMode(); }
+  /** Subtract the network's answer for the reference registered to itself (its zero-motion response) from every
+   *  estimate. A trained network is not exactly equivariant: on ultrasound it reports a steady sub-pixel shift for
+   *  a still pair, which would otherwise bias every frame and add up along warm-started sequences. Costs one extra
+   *  refinement per reference and iteration count. On by default. */
+  void SetZeroMotionCalibration(bool calibrate) { m_ZeroMotionCalibration = calibrate; }
+  bool GetZeroMotionCalibration() const { return m_ZeroMotionCalibration; }
   /** Bytes of correlation memory a frame of this size (before padding) needs in the current mode. */
   double CorrelationMemoryBytes(int64_t height, int64_t width) const;
 
@@ -67,6 +73,10 @@ private:
   Padding m_ReferencePadding;
   std::vector<int64_t> m_ReferenceSize;
   torch::Tensor m_ReferenceImage; ///< the encoded reference as given (float), to recognise it again
+  bool m_ZeroMotionCalibration = true;
+  torch::Tensor m_ZeroMotionResponse; ///< padded flow of the reference to itself, for the settings below
+  int m_ZeroMotionIterations = 0;
+  double m_ZeroMotionTolerance = 0.0;
 };
 
 } // namespace uraft

@@ -143,6 +143,7 @@ FlowEstimator::SetReference(const torch::Tensor & fixed)
   m_Reference = m_Model.network->EncodeFixed(batch);
   m_ReferenceSize = { fixed.size(0), fixed.size(1) };
   m_ReferenceImage = fixed.to(torch::kFloat).clone();
+  m_ZeroMotionResponse = torch::Tensor();
 }
 
 torch::Tensor
@@ -160,7 +161,22 @@ FlowEstimator::EstimateToReference(const torch::Tensor & moving, const torch::Te
   auto prediction = m_Model.network->Refine(
     m_Reference, movingFeatures, iterations, PrepareFlow(initialFlow), /*keepAllIterations=*/false, m_ConvergenceTolerance);
   m_LastIterations = prediction.iterationsRun;
-  auto flow = Unpad(prediction.flows.back(), m_ReferencePadding).squeeze(0);
+  auto padded = prediction.flows.back();
+  if (m_ZeroMotionCalibration)
+  {
+    if (!m_ZeroMotionResponse.defined() || m_ZeroMotionIterations != iterations ||
+        m_ZeroMotionTolerance != m_ConvergenceTolerance)
+    {
+      // The fixed features double as the moving features of the still pair (one encoder encodes both).
+      m_ZeroMotionResponse =
+        m_Model.network->Refine(m_Reference, m_Reference.features, iterations, {}, false, m_ConvergenceTolerance)
+          .flows.back();
+      m_ZeroMotionIterations = iterations;
+      m_ZeroMotionTolerance = m_ConvergenceTolerance;
+    }
+    padded = padded - m_ZeroMotionResponse;
+  }
+  auto flow = Unpad(padded, m_ReferencePadding).squeeze(0);
   return flow.to(torch::kCPU).contiguous();
 }
 

@@ -69,6 +69,26 @@ TEST(FlowEstimator, EstimateEncodesANewOrChangedFixedImageAgain)
   EXPECT_FALSE(torch::allclose(reused.Estimate(reference, frame), first, 1e-3, 1e-3));
 }
 
+TEST(FlowEstimator, ZeroMotionCalibrationSubtractsTheStillPairsEstimate)
+{
+  FlowEstimator calibrated(UntrainedModel());
+  FlowEstimator raw(UntrainedModel());
+  EXPECT_TRUE(calibrated.GetZeroMotionCalibration());
+  raw.SetZeroMotionCalibration(false);
+  auto reference = torch::rand({ 48, 48 });
+  auto frame = torch::rand({ 48, 48 });
+  const auto stillRaw = raw.Estimate(reference, reference);
+  ASSERT_GT(stillRaw.abs().max().item<double>(), 1e-3) << "an untrained network should answer a still pair";
+  const auto zeros = torch::zeros_like(stillRaw);
+  EXPECT_TRUE(torch::allclose(calibrated.Estimate(reference, reference), zeros, 0.0, 1e-5));
+  EXPECT_TRUE(torch::allclose(calibrated.Estimate(reference, frame), raw.Estimate(reference, frame) - stillRaw, 1e-5, 1e-5));
+  // A new iteration count and a new reference each get their own still-pair answer.
+  calibrated.SetIterations(3);
+  EXPECT_TRUE(torch::allclose(calibrated.Estimate(reference, reference), zeros, 0.0, 1e-5));
+  auto other = torch::rand({ 48, 48 });
+  EXPECT_TRUE(torch::allclose(calibrated.Estimate(other, other), zeros, 0.0, 1e-5));
+}
+
 TEST(FlowEstimator, MemoryBudgetRefusesHugeFramesClearly)
 {
   FlowEstimator estimator(UntrainedModel());

@@ -69,6 +69,11 @@ public:
   /** Stop refining once the mean update is below this many pixels; 0 always runs every iteration. */
   itkSetMacro(ConvergenceTolerance, double);
   itkGetConstMacro(ConvergenceTolerance, double);
+  /** Subtract the network's estimate for the fixed image registered to itself (on by default; see
+   *  uraft::FlowEstimator::SetZeroMotionCalibration). Computed once per fixed image and iteration count. */
+  itkSetMacro(ZeroMotionCalibration, bool);
+  itkGetConstMacro(ZeroMotionCalibration, bool);
+  itkBooleanMacro(ZeroMotionCalibration);
   /** LibTorch intra-op threads; 0 uses every hardware thread. */
   itkSetMacro(NumberOfThreads, int);
   itkGetConstMacro(NumberOfThreads, int);
@@ -104,6 +109,7 @@ protected:
 private:
   unsigned int m_NumberOfIterations{ 0 };
   double m_ConvergenceTolerance{ 0.0 };
+  bool m_ZeroMotionCalibration{ true };
   int m_NumberOfThreads{ 0 };
   std::string m_Device{ "cpu" };
   double m_MemoryBudget{ 4.0e9 };

@@ -104,6 +104,7 @@ CompensationParameters Parameters(const cli::Arguments & a)
                                                                : RespiratorySignalMethod::PrincipalComponent;
   p.computeResidual = !a.GetBool("skipResidual");
   p.warmStart = !a.GetBool("coldStart");
+  p.zeroMotionCalibration = !a.GetBool("skipZeroMotionCalibration");
   if (a.HasValue("trackPoint"))
   {
     const std::vector<double> point = a.GetDoubleVector("trackPoint");

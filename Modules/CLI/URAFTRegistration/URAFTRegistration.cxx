@@ -55,6 +55,7 @@ DisplacementFieldType::Pointer RegisterWithURAFT(const cli::Arguments & a, const
   filter->SetMovingImage(moving);
   filter->SetModelFileName(a.HasValue("model") ? a.GetString("model") : std::string());
   filter->SetNumberOfIterations(static_cast<unsigned int>(a.GetInt("iterations")));
+  filter->SetZeroMotionCalibration(!a.GetBool("skipZeroMotionCalibration"));
   filter->SetNumberOfThreads(a.GetInt("threads"));
   filter->SetDevice(a.GetString("device"));
   filter->AddObserver(itk::ProgressEvent(), observer);
