@@ -196,6 +196,7 @@ BENCHMARK(WholeFrame)
   ->Args({ 256, static_cast<int64_t>(CorrelationMode::AllPairs), 12 })
   ->Args({ 256, static_cast<int64_t>(CorrelationMode::OnDemand), 12 })
   ->Args({ 256, static_cast<int64_t>(CorrelationMode::AllPairs), 1 })
+  ->Args({ 256, static_cast<int64_t>(CorrelationMode::OnDemand), 1 })
   ->Unit(benchmark::kMillisecond)
   ->UseRealTime();
 BENCHMARK(WholeFrameCold)->Arg(256)->Unit(benchmark::kMillisecond)->UseRealTime();

@@ -64,6 +64,9 @@ struct CompensationParameters
 
   /** Register the compensated frames to the reference again to measure the residual motion. */
   bool computeResidual = true;
+  /** Compute CompensationResult::dominantFrequencyMap (a spectrum per pixel; about 0.5 s for 240 frames of
+   *  256 x 256 on two cores); the rate and the sequence's spectrum are computed either way. */
+  bool computeFrequencyMap = true;
   /** Pixels over which mean displacements and the respiratory signal are computed. */
   MetricRegion region;
   SpectrumParameters spectrum;
@@ -143,7 +146,7 @@ struct CompensationResult
   Spectrum spectrum;                        ///< of the respiratory signal (resampled uniformly if needed)
   double respirationRate = 0.0;             ///< breaths/min, 0 when not measurable
   double dominantFrequency = 0.0;           ///< Hz, 0 when not measurable
-  ImageType::Pointer dominantFrequencyMap;  ///< Hz per pixel, reference grid
+  ImageType::Pointer dominantFrequencyMap;  ///< Hz per pixel, reference grid (null unless computeFrequencyMap)
 
   itk::Point<double, 2> trackPoint;         ///< mm
   std::vector<double> trackedBefore;        ///< ||u_i(p)||, mm

@@ -389,12 +389,15 @@ CompensationResult CompensateRespiratoryMotion(const ImageSequence & sequence, c
   result.spectrum = ComputeSpectrum(uniform, result.frameRate, parameters.spectrum);
   result.respirationRate = result.spectrum.Rate();
   result.dominantFrequency = result.spectrum.peakFound ? result.spectrum.peakFrequency : 0.0;
-  DisplacementFieldSequence analysed = result.fields;
-  if (parameters.frameRate > 0.0)
+  if (parameters.computeFrequencyMap)
   {
-    analysed.timestamps.clear(); // an explicit frame rate overrides the time stamps: samples are uniform
+    DisplacementFieldSequence analysed = result.fields;
+    if (parameters.frameRate > 0.0)
+    {
+      analysed.timestamps.clear(); // an explicit frame rate overrides the time stamps: samples are uniform
+    }
+    result.dominantFrequencyMap = DominantFrequencyMap(analysed, result.frameRate, parameters.spectrum);
   }
-  result.dominantFrequencyMap = DominantFrequencyMap(analysed, result.frameRate, parameters.spectrum);
   report(CompensationProgress::Stage::Analysis, 1, 1, 1.0);
   return result;
 }

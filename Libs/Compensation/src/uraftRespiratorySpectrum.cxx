@@ -11,8 +11,11 @@
 
 #include <algorithm>
 #include <cmath>
+#include <memory>
 #include <numeric>
 #include <stdexcept>
+#include <tuple>
+#include <type_traits>
 
 namespace uraft
 {
@@ -68,23 +71,36 @@ std::size_t PaddedLength(std::size_t n, unsigned int zeroPaddingFactor)
   return length;
 }
 
-std::vector<double> PrepareSignal(const std::vector<double> & signal, const SpectrumParameters & parameters)
+namespace
+{
+
+/** Detrended (when asked), weighted-mean-free, windowed and zero-padded to `paddedLength`. */
+void PrepareWindowed(const std::vector<double> & signal, const std::vector<double> & window, double windowSum,
+                     bool detrend, std::vector<double> & prepared)
 {
   const std::size_t n = signal.size();
-  const std::vector<double> values = parameters.detrend ? Detrend(signal) : signal;
-  const std::vector<double> window = HannWindow(n);
-  const double windowSum = std::accumulate(window.begin(), window.end(), 0.0);
+  const std::vector<double> detrended = detrend ? Detrend(signal) : std::vector<double>();
+  const std::vector<double> & values = detrend ? detrended : signal;
   double weightedMean = 0.0;
   for (std::size_t i = 0; i < n; ++i)
   {
     weightedMean += window[i] * values[i];
   }
   weightedMean = windowSum > 0.0 ? weightedMean / windowSum : 0.0;
-  std::vector<double> prepared(PaddedLength(n, parameters.zeroPaddingFactor), 0.0);
+  std::fill(prepared.begin(), prepared.end(), 0.0);
   for (std::size_t i = 0; i < n; ++i)
   {
     prepared[i] = (values[i] - weightedMean) * window[i];
   }
+}
+
+} // namespace
+
+std::vector<double> PrepareSignal(const std::vector<double> & signal, const SpectrumParameters & parameters)
+{
+  const std::vector<double> window = HannWindow(signal.size());
+  std::vector<double> prepared(PaddedLength(signal.size(), parameters.zeroPaddingFactor));
+  PrepareWindowed(signal, window, std::accumulate(window.begin(), window.end(), 0.0), parameters.detrend, prepared);
   return prepared;
 }
 
@@ -174,35 +190,85 @@ void FindSpectralPeak(Spectrum & spectrum, double low, double high)
   spectrum.peakAmplitude = logarithmic ? std::exp(peak) : peak;
 }
 
-Spectrum ComputeSpectrum(const std::vector<double> & signal, double sampleRate, const SpectrumParameters & parameters)
+namespace
 {
-  const auto [low, high] = RespiratoryBand(sampleRate, parameters);
-  Spectrum spectrum;
-  spectrum.sampleRate = sampleRate;
-  spectrum.bandLow = low;
-  spectrum.bandHigh = high;
-  if (signal.size() < 4)
+
+/** The spectrum set-up of one signal length: window, frequencies and kissfft's twiddle factors, made once where many
+ *  signals of that length are analysed (vtkFFT::RFft recomputes the twiddles on every call, which dominated the
+ *  per-pixel map's time). kissfft works in the set-up's scratch memory: one analyser per thread. */
+class SpectrumAnalyzer
+{
+public:
+  SpectrumAnalyzer(std::size_t length, double sampleRate, const SpectrumParameters & parameters)
+    : m_Length(length)
+    , m_SampleRate(sampleRate)
+    , m_Detrend(parameters.detrend)
+    , m_Window(HannWindow(length))
+    , m_WindowSum(std::accumulate(m_Window.begin(), m_Window.end(), 0.0))
+    , m_Prepared(PaddedLength(length, parameters.zeroPaddingFactor))
+    , m_Transform(m_Prepared.size() / 2 + 1)
   {
+    std::tie(m_Low, m_High) = RespiratoryBand(sampleRate, parameters);
+    if (length >= 4)
+    {
+      m_Setup = kiss_fftr_alloc(static_cast<int>(m_Prepared.size()), 0, nullptr, nullptr);
+      if (!m_Setup)
+      {
+        throw std::runtime_error("the FFT of the respiratory signal could not be set up");
+      }
+      m_Frequency = vtkFFT::RFftFreq(static_cast<int>(m_Prepared.size()), 1.0 / sampleRate);
+      m_Frequency.resize(m_Transform.size());
+    }
+  }
+  ~SpectrumAnalyzer() { kiss_fftr_free(m_Setup); }
+  SpectrumAnalyzer(const SpectrumAnalyzer &) = delete;
+  SpectrumAnalyzer & operator=(const SpectrumAnalyzer &) = delete;
+
+  std::size_t Length() const { return m_Length; }
+
+  Spectrum Compute(const std::vector<double> & signal)
+  {
+    Spectrum spectrum;
+    spectrum.sampleRate = m_SampleRate;
+    spectrum.bandLow = m_Low;
+    spectrum.bandHigh = m_High;
+    if (signal.size() != m_Length || !m_Setup)
+    {
+      return spectrum;
+    }
+    PrepareWindowed(signal, m_Window, m_WindowSum, m_Detrend, m_Prepared);
+    static_assert(std::is_same_v<kiss_fft_scalar, double>, "VTK's kissfft computes in double");
+    kiss_fftr(m_Setup, m_Prepared.data(), m_Transform.data());
+    spectrum.frequency = m_Frequency;
+    spectrum.amplitude.resize(m_Transform.size());
+    for (std::size_t k = 0; k < m_Transform.size(); ++k)
+    {
+      spectrum.amplitude[k] = (k == 0 ? 1.0 : 2.0) * vtkFFT::Abs(m_Transform[k]) / m_WindowSum;
+    }
+    FindSpectralPeak(spectrum, m_Low, m_High);
     return spectrum;
   }
-  const std::vector<double> prepared = PrepareSignal(signal, parameters);
-  const std::vector<vtkFFT::ScalarNumber> input(prepared.begin(), prepared.end());
-  const std::vector<vtkFFT::ComplexNumber> transform = vtkFFT::RFft(input);
-  if (transform.empty())
-  {
-    throw std::runtime_error("the FFT of the respiratory signal failed");
-  }
-  const std::vector<double> window = HannWindow(signal.size());
-  const double windowSum = std::accumulate(window.begin(), window.end(), 0.0);
-  spectrum.frequency = vtkFFT::RFftFreq(static_cast<int>(prepared.size()), 1.0 / sampleRate);
-  spectrum.amplitude.resize(transform.size());
-  for (std::size_t k = 0; k < transform.size(); ++k)
-  {
-    spectrum.amplitude[k] = (k == 0 ? 1.0 : 2.0) * vtkFFT::Abs(transform[k]) / windowSum;
-  }
-  spectrum.frequency.resize(spectrum.amplitude.size());
-  FindSpectralPeak(spectrum, low, high);
-  return spectrum;
+
+private:
+  std::size_t m_Length;
+  double m_SampleRate;
+  bool m_Detrend;
+  std::vector<double> m_Window;
+  double m_WindowSum;
+  std::vector<double> m_Prepared;
+  std::vector<vtkFFT::ComplexNumber> m_Transform;
+  std::vector<double> m_Frequency;
+  double m_Low = 0.0;
+  double m_High = 0.0;
+  kiss_fftr_cfg m_Setup = nullptr;
+};
+
+} // namespace
+
+Spectrum ComputeSpectrum(const std::vector<double> & signal, double sampleRate, const SpectrumParameters & parameters)
+{
+  SpectrumAnalyzer analyzer(signal.size(), sampleRate, parameters);
+  return analyzer.Compute(signal);
 }
 
 std::vector<double> ResampleUniformly(const std::vector<double> & times, const std::vector<double> & values,
@@ -334,7 +400,9 @@ std::vector<double> RespiratorySignal(const DisplacementFieldSequence & fields, 
   // First principal component through the frames x frames Gram matrix of the centred samples.
   const Eigen::RowVectorXd mean = samples.colwise().mean();
   samples.rowwise() -= mean;
-  const Eigen::MatrixXd gram = samples * samples.transpose();
+  // Symmetric rank update (half the products of samples * samples^T); the solver reads the lower triangle.
+  Eigen::MatrixXd gram = Eigen::MatrixXd::Zero(samples.rows(), samples.rows());
+  gram.selfadjointView<Eigen::Lower>().rankUpdate(samples);
   Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> solver(gram);
   if (solver.info() != Eigen::Success)
   {
@@ -400,70 +468,82 @@ ImageType::Pointer DominantFrequencyMap(const DisplacementFieldSequence & fields
   }
   float * output = map->GetBufferPointer();
   const double minimumVariance = minimumMotion * minimumMotion;
+  // Chunks of pixels, each with its own analyser (and so its own FFT set-up).
+  constexpr itk::SizeValueType chunk = 1024;
+  const itk::SizeValueType chunks = (pixels + chunk - 1) / chunk;
   itk::MultiThreaderBase::New()->ParallelizeArray(
-    0, pixels,
-    [&](itk::SizeValueType j) {
-      double mx = 0.0;
-      double my = 0.0;
-      for (std::size_t i = 0; i < frames; ++i)
-      {
-        mx += buffers[i][j][0];
-        my += buffers[i][j][1];
-      }
-      mx /= static_cast<double>(frames);
-      my /= static_cast<double>(frames);
-      double cxx = 0.0;
-      double cxy = 0.0;
-      double cyy = 0.0;
-      for (std::size_t i = 0; i < frames; ++i)
-      {
-        const double dx = buffers[i][j][0] - mx;
-        const double dy = buffers[i][j][1] - my;
-        cxx += dx * dx;
-        cxy += dx * dy;
-        cyy += dy * dy;
-      }
-      cxx /= static_cast<double>(frames);
-      cxy /= static_cast<double>(frames);
-      cyy /= static_cast<double>(frames);
-      // Largest eigenvalue and its eigenvector of [[cxx, cxy], [cxy, cyy]].
-      const double trace = cxx + cyy;
-      const double gap = std::sqrt(0.25 * (cxx - cyy) * (cxx - cyy) + cxy * cxy);
-      const double lambda = 0.5 * trace + gap;
-      if (!(lambda >= minimumVariance) || lambda <= 0.0)
-      {
-        output[j] = 0.0f;
-        return;
-      }
-      double ex = cxy;
-      double ey = lambda - cxx;
-      if (std::abs(ex) + std::abs(ey) < 1e-12 * (std::abs(cxx) + std::abs(cyy)))
-      {
-        ex = lambda - cyy;
-        ey = cxy;
-      }
-      const double norm = std::hypot(ex, ey);
-      if (norm > 0.0)
-      {
-        ex /= norm;
-        ey /= norm;
-      }
-      else
-      {
-        ex = cxx >= cyy ? 1.0 : 0.0;
-        ey = cxx >= cyy ? 0.0 : 1.0;
-      }
+    0, chunks,
+    [&](itk::SizeValueType c) {
+      std::unique_ptr<SpectrumAnalyzer> analyzer;
       std::vector<double> series(frames);
-      for (std::size_t i = 0; i < frames; ++i)
+      for (itk::SizeValueType j = c * chunk; j < std::min<itk::SizeValueType>(pixels, (c + 1) * chunk); ++j)
       {
-        series[i] = ex * (buffers[i][j][0] - mx) + ey * (buffers[i][j][1] - my);
+        double mx = 0.0;
+        double my = 0.0;
+        for (std::size_t i = 0; i < frames; ++i)
+        {
+          mx += buffers[i][j][0];
+          my += buffers[i][j][1];
+        }
+        mx /= static_cast<double>(frames);
+        my /= static_cast<double>(frames);
+        double cxx = 0.0;
+        double cxy = 0.0;
+        double cyy = 0.0;
+        for (std::size_t i = 0; i < frames; ++i)
+        {
+          const double dx = buffers[i][j][0] - mx;
+          const double dy = buffers[i][j][1] - my;
+          cxx += dx * dx;
+          cxy += dx * dy;
+          cyy += dy * dy;
+        }
+        cxx /= static_cast<double>(frames);
+        cxy /= static_cast<double>(frames);
+        cyy /= static_cast<double>(frames);
+        // Largest eigenvalue and its eigenvector of [[cxx, cxy], [cxy, cyy]].
+        const double trace = cxx + cyy;
+        const double gap = std::sqrt(0.25 * (cxx - cyy) * (cxx - cyy) + cxy * cxy);
+        const double lambda = 0.5 * trace + gap;
+        if (!(lambda >= minimumVariance) || lambda <= 0.0)
+        {
+          output[j] = 0.0f;
+          continue;
+        }
+        double ex = cxy;
+        double ey = lambda - cxx;
+        if (std::abs(ex) + std::abs(ey) < 1e-12 * (std::abs(cxx) + std::abs(cyy)))
+        {
+          ex = lambda - cyy;
+          ey = cxy;
+        }
+        const double norm = std::hypot(ex, ey);
+        if (norm > 0.0)
+        {
+          ex /= norm;
+          ey /= norm;
+        }
+        else
+        {
+          ex = cxx >= cyy ? 1.0 : 0.0;
+          ey = cxx >= cyy ? 0.0 : 1.0;
+        }
+        series.resize(frames);
+        for (std::size_t i = 0; i < frames; ++i)
+        {
+          series[i] = ex * (buffers[i][j][0] - mx) + ey * (buffers[i][j][1] - my);
+        }
+        if (resample)
+        {
+          series = ResampleUniformly(times, series, sampleRate);
+        }
+        if (!analyzer || analyzer->Length() != series.size())
+        {
+          analyzer = std::make_unique<SpectrumAnalyzer>(series.size(), sampleRate, parameters);
+        }
+        const Spectrum spectrum = analyzer->Compute(series);
+        output[j] = spectrum.peakFound ? static_cast<float>(spectrum.peakFrequency) : 0.0f;
       }
-      if (resample)
-      {
-        series = ResampleUniformly(times, series, sampleRate);
-      }
-      const Spectrum spectrum = ComputeSpectrum(series, sampleRate, parameters);
-      output[j] = spectrum.peakFound ? static_cast<float>(spectrum.peakFrequency) : 0.0f;
     },
     nullptr);
   return map;

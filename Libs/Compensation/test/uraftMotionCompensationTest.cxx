@@ -241,6 +241,22 @@ TEST(MotionCompensation, OtherReferenceFrameWarmStartAndProgress)
   EXPECT_DOUBLE_EQ(progress.back().fraction, 1.0);
 }
 
+TEST(MotionCompensation, FrequencyMapOnlyWhenAsked)
+{
+  const RespiratorySimulation simulation = SimulateRespiratoryUltrasound(Breathing(Tissue::Liver, 16));
+  CompensationParameters parameters;
+  parameters.method = CompensationMethod::Demons;
+  parameters.computeResidual = false;
+  const CompensationResult withMap = CompensateRespiratoryMotion(simulation.sequence, parameters);
+  parameters.computeFrequencyMap = false;
+  const CompensationResult withoutMap = CompensateRespiratoryMotion(simulation.sequence, parameters);
+  ASSERT_TRUE(withMap.dominantFrequencyMap);
+  EXPECT_TRUE(SameGrid(withMap.dominantFrequencyMap, simulation.sequence.frames[0]));
+  EXPECT_FALSE(withoutMap.dominantFrequencyMap);
+  EXPECT_EQ(withoutMap.respirationRate, withMap.respirationRate);
+  EXPECT_EQ(withoutMap.spectrum.amplitude, withMap.spectrum.amplitude);
+}
+
 TEST(MotionCompensation, TrackedPointCurveAndNetDisplacement)
 {
   const RespiratorySimulation simulation = SimulateRespiratoryUltrasound(Breathing(Tissue::Lung, 6));

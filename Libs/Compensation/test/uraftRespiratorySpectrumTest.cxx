@@ -51,6 +51,36 @@ TEST(RespiratorySpectrum, HannWindowAndPaddedLength)
   EXPECT_EQ(PrepareSignal(Sine(12, 8, 100)).size(), 1024u);
 }
 
+TEST(RespiratorySpectrum, AmplitudesAreTheScaledDFTOfThePreparedSignal)
+{
+  std::mt19937 random(5);
+  std::normal_distribution<double> noise(0.0, 0.2);
+  std::vector<double> signal = Sine(13.3, 8.0, 37);
+  for (double & value : signal)
+  {
+    value += noise(random);
+  }
+  const Spectrum spectrum = ComputeSpectrum(signal, 8.0);
+  const std::vector<double> prepared = PrepareSignal(signal);
+  const std::vector<double> window = HannWindow(signal.size());
+  const double windowSum = std::accumulate(window.begin(), window.end(), 0.0);
+  const std::size_t n = prepared.size();
+  ASSERT_EQ(spectrum.amplitude.size(), n / 2 + 1);
+  ASSERT_EQ(spectrum.frequency.size(), n / 2 + 1);
+  for (std::size_t k = 0; k <= n / 2; ++k)
+  {
+    double re = 0.0;
+    double im = 0.0;
+    for (std::size_t i = 0; i < n; ++i)
+    {
+      re += prepared[i] * std::cos(2.0 * Pi * static_cast<double>(k * i) / static_cast<double>(n));
+      im -= prepared[i] * std::sin(2.0 * Pi * static_cast<double>(k * i) / static_cast<double>(n));
+    }
+    EXPECT_NEAR(spectrum.amplitude[k], (k == 0 ? 1.0 : 2.0) * std::hypot(re, im) / windowSum, 1e-9) << k;
+    EXPECT_NEAR(spectrum.frequency[k], 8.0 * static_cast<double>(k) / static_cast<double>(n), 1e-12) << k;
+  }
+}
+
 TEST(RespiratorySpectrum, FindsANonIntegerRateBetweenBins)
 {
   // 15 s at 8 fps: bins are 4 breaths/min apart, the rate lies between two of them.

@@ -62,6 +62,7 @@ private:
   torch::Tensor Prepare(const torch::Tensor & image, Padding & padding) const;
   torch::Tensor PrepareFlow(const torch::Tensor & flow) const;
   void CheckMemory(int64_t height, int64_t width) const;
+  int EffectiveIterations() const { return m_Iterations > 0 ? m_Iterations : m_Model.metadata.iterations; }
 
   Model m_Model;
   torch::Device m_Device;

@@ -14,7 +14,8 @@ namespace uraft
  *  the weights nor the model file, and both ways give the same values up to float rounding. */
 enum class CorrelationMode
 {
-  Auto,     ///< AllPairs for small feature maps, OnDemand from AutoOnDemandFeaturePixels on (512 x 512 images)
+  Auto,     ///< OnDemand from AutoOnDemandFeaturePixels on (512 x 512 images) and for a single refinement iteration
+            ///< (the volume would serve one lookup), AllPairs otherwise
   AllPairs, ///< CorrelationPyramid: the all-pairs volume, built once per frame; memory grows as (H W)^2
   OnDemand  ///< OnDemandCorrelation: windows computed at every lookup; memory grows as H W
 };
@@ -28,8 +29,9 @@ CorrelationMode ParseCorrelationMode(const std::string & name);
  *  the grid of a 512 x 512 image, whose all-pairs pyramid takes ~90 MB per image pair (1.4 GB at 1024 x 1024). */
 constexpr int64_t AutoOnDemandFeaturePixels = 64 * 64;
 
-/** True when `mode` computes the correlation of (height x width) feature maps on demand. */
-bool UsesOnDemandCorrelation(CorrelationMode mode, int64_t height, int64_t width);
+/** True when `mode` computes the correlation of (height x width) feature maps on demand for `iterations`
+ *  refinement steps (0: not known, taken as many). */
+bool UsesOnDemandCorrelation(CorrelationMode mode, int64_t height, int64_t width, int iterations = 0);
 
 /** RAFT's correlation lookup without the all-pairs volume (the "alternate_corr" of Teed & Deng 2020): the
  *  moving features are average-pooled into a pyramid once, and each lookup correlates every fixed feature vector

@@ -56,7 +56,7 @@ FlowEstimator::CorrelationMemoryBytes(int64_t height, int64_t width) const
   const auto featureHeight = std::max<int64_t>(64, (height + 7) / 8 * 8) / 8;
   const auto featureWidth = std::max<int64_t>(64, (width + 7) / 8 * 8) / 8;
   const auto & configuration = m_Model.network->Configuration();
-  if (UsesOnDemandCorrelation(GetCorrelationMode(), featureHeight, featureWidth))
+  if (UsesOnDemandCorrelation(GetCorrelationMode(), featureHeight, featureWidth, EffectiveIterations()))
   {
     return OnDemandCorrelation::MemoryBytes(1,
                                             featureHeight,
@@ -74,7 +74,7 @@ FlowEstimator::CheckMemory(int64_t height, int64_t width) const
   const auto bytes = CorrelationMemoryBytes(height, width);
   if (bytes > m_MemoryBudget)
   {
-    const bool onDemand = UsesOnDemandCorrelation(GetCorrelationMode(), height / 8, width / 8);
+    const bool onDemand = UsesOnDemandCorrelation(GetCorrelationMode(), height / 8, width / 8, EffectiveIterations());
     throw std::runtime_error("a " + std::to_string(width) + "x" + std::to_string(height) + " frame needs " +
                              std::to_string(static_cast<int64_t>(bytes / 1e6)) + " MB of " +
                              (onDemand ? "on-demand correlation" : "correlation volume") +
@@ -157,7 +157,7 @@ FlowEstimator::EstimateToReference(const torch::Tensor & moving, const torch::Te
   torch::InferenceMode inference;
   Padding padding;
   auto movingFeatures = m_Model.network->EncodeMoving(Prepare(moving, padding));
-  const int iterations = m_Iterations > 0 ? m_Iterations : m_Model.metadata.iterations;
+  const int iterations = EffectiveIterations();
   auto prediction = m_Model.network->Refine(
     m_Reference, movingFeatures, iterations, PrepareFlow(initialFlow), /*keepAllIterations=*/false, m_ConvergenceTolerance);
   m_LastIterations = prediction.iterationsRun;

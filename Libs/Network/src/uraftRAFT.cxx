@@ -69,7 +69,7 @@ RAFTImpl::Refine(const FixedImageEncoding & fixed,
   const auto width = fixed.features.size(3);
   std::optional<CorrelationPyramid> allPairs;
   std::optional<OnDemandCorrelation> onDemand;
-  if (UsesOnDemandCorrelation(m_CorrelationMode, height, width))
+  if (UsesOnDemandCorrelation(m_CorrelationMode, height, width, iterations))
   {
     onDemand.emplace(fixed.features, movingFeatures, m_Configuration.correlationLevels, m_Configuration.correlationRadius);
   }

@@ -125,6 +125,10 @@ TEST(CorrelationMode, NamesRoundTripAndAutoSwitchesAtTheThreshold)
   EXPECT_TRUE(UsesOnDemandCorrelation(CorrelationMode::Auto, 64, 64));
   EXPECT_TRUE(UsesOnDemandCorrelation(CorrelationMode::OnDemand, 8, 8));
   EXPECT_FALSE(UsesOnDemandCorrelation(CorrelationMode::AllPairs, 128, 128));
+  // A single refinement iteration looks the correlation up once: on demand is cheaper at any size.
+  EXPECT_TRUE(UsesOnDemandCorrelation(CorrelationMode::Auto, 32, 32, 1));
+  EXPECT_FALSE(UsesOnDemandCorrelation(CorrelationMode::Auto, 32, 32, 2));
+  EXPECT_FALSE(UsesOnDemandCorrelation(CorrelationMode::AllPairs, 32, 32, 1));
 }
 
 TEST(OnDemandCorrelation, RAFTForwardAgreesBetweenModes)
@@ -152,7 +156,7 @@ TEST(OnDemandCorrelation, FlowEstimatorMemoryGuardFollowsTheMode)
 {
   Model model;
   model.network = RAFT(RAFTConfiguration::For(RAFTVariant::Small));
-  model.metadata.iterations = 1;
+  model.metadata.iterations = 2;
   FlowEstimator estimator(model);
   estimator.SetMemoryBudget(200e6);
   estimator.SetCorrelationMode(CorrelationMode::AllPairs);
@@ -164,6 +168,13 @@ TEST(OnDemandCorrelation, FlowEstimatorMemoryGuardFollowsTheMode)
   EXPECT_LT(estimator.CorrelationMemoryBytes(1024, 1024), 200e6);
   EXPECT_EQ(estimator.CorrelationMemoryBytes(256, 256),
             CorrelationPyramid::MemoryBytes(1, 32, 32, model.network->Configuration().correlationLevels));
+  // A single iteration computes on demand at any size.
+  estimator.SetIterations(1);
+  const auto & configuration = model.network->Configuration();
+  EXPECT_EQ(estimator.CorrelationMemoryBytes(256, 256),
+            OnDemandCorrelation::MemoryBytes(1, 32, 32, configuration.featureDimension, configuration.correlationLevels,
+                                             configuration.correlationRadius));
+  estimator.SetIterations(0);
   // Both modes give one flow on a small frame.
   auto fixed = torch::rand({ 64, 64 }) * 255;
   auto moving = torch::rand({ 64, 64 }) * 255;

@@ -103,6 +103,7 @@ CompensationParameters Parameters(const cli::Arguments & a)
   p.signalMethod = a.GetString("signalMethod") == "meanAxial" ? RespiratorySignalMethod::MeanAxial
                                                                : RespiratorySignalMethod::PrincipalComponent;
   p.computeResidual = !a.GetBool("skipResidual");
+  p.computeFrequencyMap = a.HasValue("outputReport"); // only the report shows it
   p.warmStart = !a.GetBool("coldStart");
   p.zeroMotionCalibration = !a.GetBool("skipZeroMotionCalibration");
   if (a.HasValue("trackPoint"))
