@@ -90,7 +90,7 @@
     <integer>
       <name>iterations</name>
       <label>Iterations</label>
-      <description><![CDATA[Iterations: for uraft, refinement steps of the network's update operator; for the demons, at each pyramid level; 0 uses the method's default (uraft: the model's, 12 for the shipped model; demons: 50, 30, 20 from coarse to fine).]]></description>
+      <description><![CDATA[Iterations: for uraft, refinement steps of the network's update operator; for the demons, at each pyramid level; 0 uses the method's default (uraft: the model's, 1 for the shipped model; demons: 50, 30, 20 from coarse to fine).]]></description>
       <longflag>iterations</longflag>
       <default>0</default>
       <constraints>
