@@ -74,7 +74,7 @@ std::size_t PaddedLength(std::size_t n, unsigned int zeroPaddingFactor)
 namespace
 {
 
-/** Detrended (when asked), weighted-mean-free, windowed and zero-padded to `paddedLength`. */
+/** The signal detrended (when asked), less its window-weighted mean, windowed, into `prepared` zero-padded. */
 void PrepareWindowed(const std::vector<double> & signal, const std::vector<double> & window, double windowSum,
                      bool detrend, std::vector<double> & prepared)
 {

@@ -261,6 +261,29 @@ TEST_F(RegistrationCLI, ModelQualityNetworkFieldAlignsImagesInPhysicalSpace)
   EXPECT_LT(epe, 0.5 * identity);
 }
 
+TEST_F(RegistrationCLI, ZeroMotionCalibrationIsOnUnlessSkipped)
+{
+  if (!fs::exists(fs::path(URAFT_BINARY_DIR) / "share" / "URAFT" / "Models" / "uraft-small.pt"))
+  {
+    GTEST_SKIP() << "no shipped model in the build tree";
+  }
+  auto still = [&](bool skip) {
+    std::vector<std::string> args{ "--fixedVolume", In("fixed.mha"), "--movingVolume", In("fixed.mha"),
+                                   "--outputDisplacementFieldVolume", In("still.mha"), "--threads", "2",
+                                   "--returnparameterfile", In("still.txt") };
+    if (skip)
+    {
+      args.push_back("--skipZeroMotionCalibration");
+    }
+    const Result r = Run(args);
+    EXPECT_EQ(r.exitCode, 0) << r.err;
+    return ReturnParameters(m_Folder / "still.txt")["meanDisplacement"];
+  };
+  // A still pair: exactly no motion with the calibration, the network's own steady answer without it.
+  EXPECT_LT(still(false), 1e-6);
+  EXPECT_GT(still(true), 1e-4);
+}
+
 TEST_F(RegistrationCLI, UsageErrors)
 {
   // No output at all, and an unknown method: usage errors (exit code 2).
