@@ -13,6 +13,7 @@ add_library(URAFTNetwork STATIC
   src/uraftFeatureMatchingLoss.cxx
   src/uraftModelFile.cxx
   src/uraftModelDiagnostics.cxx
+  src/uraftInferencePrecision.cxx
   src/uraftFlowEstimator.cxx
   src/uraftTrainingSample.cxx
   src/uraftTrainer.cxx)

@@ -308,6 +308,7 @@ RunBenchmark(cli::Arguments & a)
   settings.smallModel = a.HasValue("model") ? a.GetString("model") : std::string();
   settings.fullModel = a.HasValue("fullModel") ? a.GetString("fullModel") : std::string();
   settings.iterations = static_cast<unsigned>(a.GetInt("iterations"));
+  settings.precision = ParseInferencePrecision(a.GetString("precision"));
   settings.threads = threads;
   settings.scratchDirectory = output;
 
@@ -350,6 +351,11 @@ RunBenchmark(cli::Arguments & a)
   context.settings.push_back("threads: " + std::to_string(threads) + " (ITK, LibTorch, OpenCV), each run in " +
                              (isolate ? "its own child process" : "this process"));
   context.settings.push_back(std::string("warm start in sequences: ") + (warmStart ? "on" : "off"));
+  context.settings.push_back("U-RAFT precision: " + a.GetString("precision") +
+                             (settings.precision == InferencePrecision::Auto
+                                ? std::string(CPUHasNativeBFloat16() ? " (bfloat16: " : " (float32: no ") +
+                                    "native bfloat16 on this CPU)"
+                                : std::string()));
   if (const auto path = SmallModelPath(settings); !path.empty())
   {
     context.notes["uraftSmall"] = "model " + path.string();

@@ -53,6 +53,16 @@
       <default>0</default>
       <constraints><minimum>0</minimum><maximum>100</maximum><step>1</step></constraints>
     </integer>
+    <string-enumeration>
+      <name>precision</name>
+      <label>U-RAFT precision</label>
+      <description><![CDATA[Arithmetic of the networks: auto (bfloat16 on a CPU that computes it natively, float32 elsewhere), float32 or bfloat16.]]></description>
+      <longflag>precision</longflag>
+      <default>auto</default>
+      <element>auto</element>
+      <element>float32</element>
+      <element>bfloat16</element>
+    </string-enumeration>
     <boolean>
       <name>warmStart</name>
       <label>Warm start</label>

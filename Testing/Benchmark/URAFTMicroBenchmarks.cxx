@@ -1,6 +1,6 @@
 // Timings of U-RAFT's parts with Google Benchmark, on 2 threads: encoder, correlation (all-pairs build and lookup
 // against the on-demand lookup), one update step, and a whole frame of a sequence (reference encoded once, warm
-// start from the previous flow).
+// start from the previous flow) in float32 and in bfloat16.
 //   URAFTMicroBenchmarks [--benchmark_filter=...]   (untrained weights: timings do not depend on them)
 
 #include "uraftCorrelationPyramid.h"
@@ -140,18 +140,20 @@ UpdateStepSmall(benchmark::State & state)
 
 /** A whole frame of a sequence at range(0) pixels: FlowEstimator::EstimateToReference with the reference encoded
  *  once (SetReference) and the previous flow as warm start; range(1) selects the correlation mode, range(2) the
- *  refinement iterations (12: the model default; 1: the pipeline's warm-started frames). */
+ *  refinement iterations (12: the model default; 1: the pipeline's warm-started frames), range(3) the precision. */
 void
 WholeFrame(benchmark::State & state)
 {
   Setup();
   const auto size = state.range(0);
   const auto mode = static_cast<CorrelationMode>(state.range(1));
+  const auto precision = static_cast<InferencePrecision>(state.range(3));
   Model model;
   model.network = RAFT(SmallConfiguration());
   model.metadata.iterations = static_cast<int>(state.range(2));
   FlowEstimator estimator(model);
   estimator.SetCorrelationMode(mode);
+  estimator.SetPrecision(precision);
   const auto reference = torch::rand({ size, size }) * 255;
   const auto moving = torch::roll(reference, { 2, 1 }, { 0, 1 });
   estimator.SetReference(reference);
@@ -161,7 +163,7 @@ WholeFrame(benchmark::State & state)
     flow = estimator.EstimateToReference(moving, flow);
     benchmark::DoNotOptimize(flow);
   }
-  state.SetLabel(ToString(mode) + ", " + std::to_string(state.range(2)) + " iterations");
+  state.SetLabel(ToString(mode) + ", " + std::to_string(state.range(2)) + " iterations, " + ToString(precision));
   state.counters["frames/s"] = benchmark::Counter(static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
 }
 
@@ -192,11 +194,14 @@ BENCHMARK(CorrelationAllPairs)->Arg(256)->Arg(512)->Unit(benchmark::kMillisecond
 BENCHMARK(CorrelationAllPairsLookup)->Arg(256)->Arg(512)->Unit(benchmark::kMillisecond);
 BENCHMARK(CorrelationOnDemand)->Arg(256)->Arg(512)->Unit(benchmark::kMillisecond);
 BENCHMARK(UpdateStepSmall)->Arg(256)->Unit(benchmark::kMillisecond);
+constexpr auto Float32 = static_cast<int64_t>(InferencePrecision::Float32);
+constexpr auto BFloat16 = static_cast<int64_t>(InferencePrecision::BFloat16);
 BENCHMARK(WholeFrame)
-  ->Args({ 256, static_cast<int64_t>(CorrelationMode::AllPairs), 12 })
-  ->Args({ 256, static_cast<int64_t>(CorrelationMode::OnDemand), 12 })
-  ->Args({ 256, static_cast<int64_t>(CorrelationMode::AllPairs), 1 })
-  ->Args({ 256, static_cast<int64_t>(CorrelationMode::OnDemand), 1 })
+  ->Args({ 256, static_cast<int64_t>(CorrelationMode::AllPairs), 12, Float32 })
+  ->Args({ 256, static_cast<int64_t>(CorrelationMode::OnDemand), 12, Float32 })
+  ->Args({ 256, static_cast<int64_t>(CorrelationMode::AllPairs), 1, Float32 })
+  ->Args({ 256, static_cast<int64_t>(CorrelationMode::OnDemand), 1, Float32 })
+  ->Args({ 256, static_cast<int64_t>(CorrelationMode::OnDemand), 1, BFloat16 })
   ->Unit(benchmark::kMillisecond)
   ->UseRealTime();
 BENCHMARK(WholeFrameCold)->Arg(256)->Unit(benchmark::kMillisecond)->UseRealTime();

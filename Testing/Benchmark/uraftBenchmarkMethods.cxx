@@ -96,6 +96,7 @@ public:
       throw std::runtime_error(model.string() + " holds a " + ToString(m_Estimator.GetModel().metadata.variant) +
                                " network, not a " + ToString(variant) + " one");
     }
+    m_Estimator.SetPrecision(settings.precision);
     SetNumberOfThreads(settings.threads);
   }
 

@@ -2,6 +2,7 @@
 #define uraftBenchmarkMethods_h
 
 #include "uraftBenchmarkData.h"
+#include "uraftInferencePrecision.h"
 
 #include <filesystem>
 #include <memory>
@@ -29,6 +30,7 @@ struct MethodSettings
   std::filesystem::path fullModel;  ///< empty: uraftFull is not available
   unsigned iterations = 0;          ///< U-RAFT refinement iterations (0: the model's, or warmStartIterations)
   unsigned warmStartIterations = 1; ///< U-RAFT iterations from a warm start when `iterations` is 0 (as the pipeline)
+  InferencePrecision precision = InferencePrecision::Auto; ///< of the U-RAFT networks
   int threads = 2;
   std::filesystem::path scratchDirectory; ///< for elastix's files
 };

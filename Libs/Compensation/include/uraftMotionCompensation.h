@@ -3,6 +3,7 @@
 
 #include "uraftDemonsRegistration.h"
 #include "uraftImageTypes.h"
+#include "uraftInferencePrecision.h"
 #include "uraftMetricRegion.h"
 #include "uraftRespiratorySpectrum.h"
 
@@ -54,6 +55,8 @@ struct CompensationParameters
   /** uraft: subtract the network's estimate for the reference registered to itself from every frame's
    *  (itk::URAFTImageRegistrationFilter::SetZeroMotionCalibration). */
   bool zeroMotionCalibration = true;
+  /** uraft: arithmetic of the network (itk::URAFTImageRegistrationFilter::SetPrecision). */
+  InferencePrecision precision = InferencePrecision::Auto;
   /** uraft: LibTorch threads (0: all cores). The demons use ITK's global default number of threads. */
   int threads = 0;
   /** Start each frame's registration from the previous frame's field (the neighbour on the reference's side):

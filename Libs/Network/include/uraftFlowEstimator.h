@@ -1,6 +1,7 @@
 #ifndef uraftFlowEstimator_h
 #define uraftFlowEstimator_h
 
+#include "uraftInferencePrecision.h"
 #include "uraftModelFile.h"
 
 #include <torch/torch.h>
@@ -43,6 +44,11 @@ public:
    *  refinement per reference and iteration count. On by default. */
   void SetZeroMotionCalibration(bool calibrate) { m_ZeroMotionCalibration = calibrate; }
   bool GetZeroMotionCalibration() const { return m_ZeroMotionCalibration; }
+  /** See InferencePrecision; BFloat16 needs the CPU device. Auto by default. */
+  void SetPrecision(InferencePrecision precision);
+  InferencePrecision GetPrecision() const { return m_Precision; }
+  /** Whether estimates run in bfloat16 (the resolved precision). */
+  bool UsesBFloat16() const;
   /** Bytes of correlation memory a frame of this size (before padding) needs in the current mode. */
   double CorrelationMemoryBytes(int64_t height, int64_t width) const;
 
@@ -74,6 +80,7 @@ private:
   Padding m_ReferencePadding;
   std::vector<int64_t> m_ReferenceSize;
   torch::Tensor m_ReferenceImage; ///< the encoded reference as given (float), to recognise it again
+  InferencePrecision m_Precision = InferencePrecision::Auto;
   bool m_ZeroMotionCalibration = true;
   torch::Tensor m_ZeroMotionResponse; ///< padded flow of the reference to itself, for the settings below
   int m_ZeroMotionIterations = 0;

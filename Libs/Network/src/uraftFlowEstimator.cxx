@@ -2,13 +2,67 @@
 
 #include "uraftCorrelationPyramid.h"
 
+#include <ATen/autocast_mode.h>
+
 #include <algorithm>
+#include <stdexcept>
 #include <thread>
 
 namespace uraft
 {
 
 namespace F = torch::nn::functional;
+
+namespace
+{
+
+/** CPU autocast to bfloat16 for the scope's lifetime, restoring the thread's previous autocast state after. */
+class BFloat16Scope
+{
+public:
+  explicit BFloat16Scope(bool enable)
+    : m_Enabled(enable)
+  {
+    if (m_Enabled)
+    {
+      m_WasEnabled = at::autocast::is_cpu_enabled();
+      m_PreviousType = at::autocast::get_autocast_cpu_dtype();
+      at::autocast::set_autocast_cpu_dtype(at::kBFloat16);
+      at::autocast::set_cpu_enabled(true);
+    }
+  }
+  ~BFloat16Scope()
+  {
+    if (m_Enabled)
+    {
+      at::autocast::set_cpu_enabled(m_WasEnabled);
+      at::autocast::set_autocast_cpu_dtype(m_PreviousType);
+      if (!m_WasEnabled)
+      {
+        at::autocast::clear_cache();
+      }
+    }
+  }
+  BFloat16Scope(const BFloat16Scope &) = delete;
+  BFloat16Scope & operator=(const BFloat16Scope &) = delete;
+
+private:
+  bool m_Enabled;
+  bool m_WasEnabled = false;
+  at::ScalarType m_PreviousType = at::kBFloat16;
+};
+
+/** The encodings in float, whatever precision computed them, so that either precision can refine them. */
+FixedImageEncoding
+InFloat(FixedImageEncoding encoding)
+{
+  encoding.features = encoding.features.to(torch::kFloat);
+  encoding.hidden = encoding.hidden.to(torch::kFloat);
+  encoding.context = encoding.context.to(torch::kFloat);
+  return encoding;
+}
+
+} // namespace
 
 torch::Device
 ParseDevice(const std::string & name)
@@ -47,6 +101,33 @@ FlowEstimator::FlowEstimator(Model model, torch::Device device)
 {
   m_Model.network->to(m_Device);
   m_Model.network->eval();
+}
+
+void
+FlowEstimator::SetPrecision(InferencePrecision precision)
+{
+  if (precision == InferencePrecision::BFloat16 && !m_Device.is_cpu())
+  {
+    throw std::runtime_error("bfloat16 inference is implemented for the CPU only; use float32 on " + m_Device.str());
+  }
+  if (precision != m_Precision)
+  {
+    m_Precision = precision;
+    if (m_ReferenceImage.defined())
+    {
+      SetReference(m_ReferenceImage); // its encoding and calibration in the new precision
+    }
+  }
+}
+
+bool
+FlowEstimator::UsesBFloat16() const
+{
+  if (m_Precision == InferencePrecision::Auto)
+  {
+    return m_Device.is_cpu() && CPUHasNativeBFloat16();
+  }
+  return m_Precision == InferencePrecision::BFloat16;
 }
 
 double
@@ -140,7 +221,10 @@ FlowEstimator::SetReference(const torch::Tensor & fixed)
 {
   torch::InferenceMode inference;
   auto batch = Prepare(fixed, m_ReferencePadding);
-  m_Reference = m_Model.network->EncodeFixed(batch);
+  {
+    BFloat16Scope precision(UsesBFloat16());
+    m_Reference = InFloat(m_Model.network->EncodeFixed(batch));
+  }
   m_ReferenceSize = { fixed.size(0), fixed.size(1) };
   m_ReferenceImage = fixed.to(torch::kFloat).clone();
   m_ZeroMotionResponse = torch::Tensor();
@@ -156,12 +240,14 @@ FlowEstimator::EstimateToReference(const torch::Tensor & moving, const torch::Te
   }
   torch::InferenceMode inference;
   Padding padding;
-  auto movingFeatures = m_Model.network->EncodeMoving(Prepare(moving, padding));
+  auto movingBatch = Prepare(moving, padding);
+  BFloat16Scope precision(UsesBFloat16());
+  auto movingFeatures = m_Model.network->EncodeMoving(movingBatch).to(torch::kFloat);
   const int iterations = EffectiveIterations();
   auto prediction = m_Model.network->Refine(
     m_Reference, movingFeatures, iterations, PrepareFlow(initialFlow), /*keepAllIterations=*/false, m_ConvergenceTolerance);
   m_LastIterations = prediction.iterationsRun;
-  auto padded = prediction.flows.back();
+  auto padded = prediction.flows.back().to(torch::kFloat);
   if (m_ZeroMotionCalibration)
   {
     if (!m_ZeroMotionResponse.defined() || m_ZeroMotionIterations != iterations ||
@@ -170,7 +256,8 @@ FlowEstimator::EstimateToReference(const torch::Tensor & moving, const torch::Te
       // The fixed features double as the moving features of the still pair (one encoder encodes both).
       m_ZeroMotionResponse =
         m_Model.network->Refine(m_Reference, m_Reference.features, iterations, {}, false, m_ConvergenceTolerance)
-          .flows.back();
+          .flows.back()
+          .to(torch::kFloat);
       m_ZeroMotionIterations = iterations;
       m_ZeroMotionTolerance = m_ConvergenceTolerance;
     }

@@ -1,5 +1,6 @@
 #include "uraftFlowEstimator.h"
 
+#include <ATen/autocast_mode.h>
 #include <gtest/gtest.h>
 
 using namespace uraft;
@@ -121,4 +122,53 @@ TEST(FlowEstimator, CudaRequestIsClearOnACpuBuild)
   }
   EXPECT_TRUE(ParseDevice("cpu").is_cpu());
   EXPECT_THROW(ParseDevice("tpu"), std::runtime_error);
+}
+
+TEST(FlowEstimator, PrecisionNamesAndTheAutomaticChoice)
+{
+  for (auto precision : { InferencePrecision::Auto, InferencePrecision::Float32, InferencePrecision::BFloat16 })
+  {
+    EXPECT_EQ(ParseInferencePrecision(ToString(precision)), precision);
+  }
+  EXPECT_THROW(ParseInferencePrecision("half"), std::invalid_argument);
+  FlowEstimator estimator(UntrainedModel());
+  EXPECT_EQ(estimator.GetPrecision(), InferencePrecision::Auto);
+  EXPECT_EQ(estimator.UsesBFloat16(), CPUHasNativeBFloat16());
+  estimator.SetPrecision(InferencePrecision::Float32);
+  EXPECT_FALSE(estimator.UsesBFloat16());
+  estimator.SetPrecision(InferencePrecision::BFloat16);
+  EXPECT_TRUE(estimator.UsesBFloat16());
+}
+
+TEST(FlowEstimator, BFloat16AgreesWithFloat32AndLeavesNoAutocastBehind)
+{
+  FlowEstimator single(UntrainedModel());
+  FlowEstimator half(UntrainedModel());
+  single.SetPrecision(InferencePrecision::Float32);
+  half.SetPrecision(InferencePrecision::BFloat16);
+  auto reference = torch::rand({ 64, 64 }) * 255;
+  auto frame = torch::roll(reference, { 1, 2 }, { 0, 1 });
+  const auto expected = single.Estimate(reference, frame);
+  const auto reduced = half.Estimate(reference, frame);
+  EXPECT_EQ(reduced.scalar_type(), torch::kFloat);
+  // bfloat16 keeps 8 significant bits. An untrained network's flow is small (about 0.1 px), so the bound is in
+  // pixels; the benchmark measures what bfloat16 does to a trained model's accuracy (Docs/Results.md).
+  ASSERT_GT(expected.abs().mean().item<double>(), 1e-3);
+  EXPECT_LT((reduced - expected).abs().mean().item<double>(), 0.02);
+  EXPECT_FALSE(at::autocast::is_cpu_enabled());
+  EXPECT_TRUE(torch::equal(single.Estimate(reference, frame), expected)) << "float32 must be unaffected afterwards";
+}
+
+TEST(FlowEstimator, ChangingThePrecisionEncodesTheReferenceAgain)
+{
+  FlowEstimator switched(UntrainedModel());
+  FlowEstimator direct(UntrainedModel());
+  switched.SetPrecision(InferencePrecision::Float32);
+  direct.SetPrecision(InferencePrecision::BFloat16);
+  auto reference = torch::rand({ 48, 48 });
+  auto frame = torch::rand({ 48, 48 });
+  switched.SetReference(reference);
+  switched.SetPrecision(InferencePrecision::BFloat16);
+  direct.SetReference(reference);
+  EXPECT_TRUE(torch::allclose(switched.EstimateToReference(frame), direct.EstimateToReference(frame), 1e-5, 1e-5));
 }

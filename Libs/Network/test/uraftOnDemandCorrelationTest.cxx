@@ -158,6 +158,7 @@ TEST(OnDemandCorrelation, FlowEstimatorMemoryGuardFollowsTheMode)
   model.network = RAFT(RAFTConfiguration::For(RAFTVariant::Small));
   model.metadata.iterations = 2;
   FlowEstimator estimator(model);
+  estimator.SetPrecision(InferencePrecision::Float32); // both modes agree to float rounding, not bfloat16's
   estimator.SetMemoryBudget(200e6);
   estimator.SetCorrelationMode(CorrelationMode::AllPairs);
   EXPECT_GT(estimator.CorrelationMemoryBytes(1024, 1024), 1e9);

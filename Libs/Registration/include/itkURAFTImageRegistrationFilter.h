@@ -74,6 +74,10 @@ public:
   itkSetMacro(ZeroMotionCalibration, bool);
   itkGetConstMacro(ZeroMotionCalibration, bool);
   itkBooleanMacro(ZeroMotionCalibration);
+  /** Arithmetic of the network (uraft::InferencePrecision): Auto (the default) computes in bfloat16 on a CPU with
+   *  native bfloat16 and in float32 elsewhere. */
+  itkSetEnumMacro(Precision, uraft::InferencePrecision);
+  itkGetEnumMacro(Precision, uraft::InferencePrecision);
   /** LibTorch intra-op threads; 0 uses every hardware thread. */
   itkSetMacro(NumberOfThreads, int);
   itkGetConstMacro(NumberOfThreads, int);
@@ -110,6 +114,7 @@ private:
   unsigned int m_NumberOfIterations{ 0 };
   double m_ConvergenceTolerance{ 0.0 };
   bool m_ZeroMotionCalibration{ true };
+  uraft::InferencePrecision m_Precision{ uraft::InferencePrecision::Auto };
   int m_NumberOfThreads{ 0 };
   std::string m_Device{ "cpu" };
   double m_MemoryBudget{ 4.0e9 };

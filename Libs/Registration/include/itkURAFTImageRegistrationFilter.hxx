@@ -162,6 +162,7 @@ URAFTImageRegistrationFilter<TFixedImage, TMovingImage, TDisplacementField>::Gen
   estimator->SetIterations(static_cast<int>(m_NumberOfIterations));
   estimator->SetConvergenceTolerance(m_ConvergenceTolerance);
   estimator->SetZeroMotionCalibration(m_ZeroMotionCalibration);
+  estimator->SetPrecision(m_Precision);
   estimator->SetMemoryBudget(m_MemoryBudget);
   if (m_NumberOfThreads > 0 || at::get_num_threads() == 1)
   {
@@ -208,6 +209,7 @@ URAFTImageRegistrationFilter<TFixedImage, TMovingImage, TDisplacementField>::Pri
   os << indent << "NumberOfIterations: " << m_NumberOfIterations << std::endl;
   os << indent << "ConvergenceTolerance: " << m_ConvergenceTolerance << std::endl;
   os << indent << "ZeroMotionCalibration: " << (m_ZeroMotionCalibration ? "On" : "Off") << std::endl;
+  os << indent << "Precision: " << uraft::ToString(m_Precision) << std::endl;
   os << indent << "NumberOfThreads: " << m_NumberOfThreads << std::endl;
   os << indent << "Device: " << m_Device << std::endl;
   os << indent << "MemoryBudget: " << m_MemoryBudget << std::endl;

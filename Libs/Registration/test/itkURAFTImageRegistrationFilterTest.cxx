@@ -77,6 +77,31 @@ TEST(URAFTImageRegistrationFilter, OutputLiesOnTheFixedGridAndFeedsWarpImageFilt
   EXPECT_NE(description.str().find("NumberOfIterations"), std::string::npos);
 }
 
+TEST(URAFTImageRegistrationFilter, PrecisionReachesTheNetwork)
+{
+  synthetic::Grid grid;
+  const auto fixed = synthetic::MakeSpeckleImage(grid);
+  const auto moving = synthetic::MakeSpeckleImage(grid, 8);
+  auto run = [&](InferencePrecision precision) {
+    auto filter = FilterType::New();
+    filter->SetFixedImage(fixed);
+    filter->SetMovingImage(moving);
+    filter->SetModelFileName(UntrainedModelFile().string());
+    EXPECT_EQ(filter->GetPrecision(), InferencePrecision::Auto);
+    filter->SetPrecision(precision);
+    filter->Update();
+    EXPECT_EQ(filter->GetFlowEstimator()->UsesBFloat16(), precision == InferencePrecision::BFloat16);
+    std::ostringstream description;
+    filter->Print(description);
+    EXPECT_NE(description.str().find("Precision: " + ToString(precision)), std::string::npos);
+    return DisplacementFieldToFlow(filter->GetOutput());
+  };
+  const auto single = run(InferencePrecision::Float32);
+  const auto reduced = run(InferencePrecision::BFloat16);
+  EXPECT_FALSE(torch::equal(single, reduced));
+  EXPECT_LT((single - reduced).abs().mean().item<double>(), 0.02);
+}
+
 TEST(URAFTImageRegistrationFilter, ConvertsPixelsToMillimetresWithDirection)
 {
   synthetic::Grid grid;

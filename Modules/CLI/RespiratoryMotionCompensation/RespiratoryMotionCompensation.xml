@@ -152,6 +152,16 @@
       <longflag>skipZeroMotionCalibration</longflag>
       <default>false</default>
     </boolean>
+    <string-enumeration>
+      <name>precision</name>
+      <label>Precision</label>
+      <description><![CDATA[uraft: arithmetic of the network: auto (bfloat16 on a CPU that computes it natively, float32 elsewhere), float32 or bfloat16. On such a CPU bfloat16 takes about a sixth less time per frame.]]></description>
+      <longflag>precision</longflag>
+      <default>auto</default>
+      <element>auto</element>
+      <element>float32</element>
+      <element>bfloat16</element>
+    </string-enumeration>
     <integer>
       <name>threads</name>
       <label>Threads</label>

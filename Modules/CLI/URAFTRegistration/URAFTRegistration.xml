@@ -148,6 +148,16 @@
       </constraints>
     </integer>
     <string-enumeration>
+      <name>precision</name>
+      <label>Precision</label>
+      <description><![CDATA[Arithmetic of the uraft network: auto (bfloat16 on a CPU that computes it natively, float32 elsewhere), float32 or bfloat16. On such a CPU bfloat16 takes about a sixth less time per frame.]]></description>
+      <longflag>precision</longflag>
+      <default>auto</default>
+      <element>auto</element>
+      <element>float32</element>
+      <element>bfloat16</element>
+    </string-enumeration>
+    <string-enumeration>
       <name>device</name>
       <label>Device</label>
       <description><![CDATA[Where the uraft network runs: cpu, or cuda where LibTorch was built with CUDA.]]></description>
