@@ -19,11 +19,11 @@ namespace
 inline float
 Dot(const float * a, const float * b, int64_t n)
 {
-  std::array<float, 8> partial{};
+  std::array<float, 16> partial{}; // one AVX-512 register, two AVX2 or four SSE ones
   int64_t i = 0;
-  for (; i + 8 <= n; i += 8)
+  for (; i + 16 <= n; i += 16)
   {
-    for (int k = 0; k < 8; ++k)
+    for (int k = 0; k < 16; ++k)
     {
       partial[k] += a[i + k] * b[i + k];
     }
@@ -38,6 +38,87 @@ Dot(const float * a, const float * b, int64_t n)
     sum += value;
   }
   return sum;
+}
+
+/** What FusedLookup's rows share: feature maps (pixel-major, the moving levels zero-bordered) and the output. */
+struct RowLookup
+{
+  int64_t height;
+  int64_t width;
+  int64_t dimension;
+  int radius;
+  const std::vector<std::pair<int64_t, int64_t>> * levelSizes;
+  const float * fixed;
+  const float * coordinate;
+  const float * const * moving;
+  float * out;
+};
+
+// The dot products are most of a lookup's time: compiled for AVX-512 and AVX2 as well as the baseline, the best
+// one picked at load time, so that the portable build still uses the wide vectors a CPU has.
+#if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__)
+#  define URAFT_VECTOR_CLONES __attribute__((target_clones("avx512f", "avx2", "default")))
+#else
+#  define URAFT_VECTOR_CLONES
+#endif
+
+/** Correlation window of every pixel of row y of batch item n, at every level; scratch holds (2r+2)^2 floats. */
+URAFT_VECTOR_CLONES void
+CorrelateRow(const RowLookup & g, int64_t n, int64_t y, float * scratch)
+{
+  const int64_t window = 2 * g.radius + 1;
+  const int64_t span = window + 1;
+  const int64_t levels = static_cast<int64_t>(g.levelSizes->size());
+  const int64_t channels = levels * window * window;
+  const int64_t plane = g.height * g.width;
+  // Each pixel's neighbours are read in place (no gathered copy): (2r+2)^2 dot products per pixel and level.
+  for (int64_t x = 0; x < g.width; ++x)
+  {
+    const int64_t pixel = y * g.width + x;
+    const float * f = g.fixed + ((n * g.height + y) * g.width + x) * g.dimension;
+    const float cx = g.coordinate[(n * 2) * plane + pixel];
+    const float cy = g.coordinate[(n * 2 + 1) * plane + pixel];
+    for (int64_t level = 0; level < levels; ++level)
+    {
+      const auto [height, width] = (*g.levelSizes)[static_cast<size_t>(level)];
+      const int64_t paddedWidth = width + 2;
+      const float scale = 1.0f / static_cast<float>(int64_t{ 1 } << level);
+      // As grid_sample with align_corners does, a level one pixel wide (high) is read at that pixel only.
+      // Coordinates far outside (or not finite) read only the zero border.
+      auto bounded = [](float value) { return std::isfinite(value) ? std::clamp(value, -1.0e6f, 1.0e6f) : -1.0e6f; };
+      const float lx = width > 1 ? bounded(cx * scale) : 0.0f;
+      const float ly = height > 1 ? bounded(cy * scale) : 0.0f;
+      const float x0 = std::floor(lx);
+      const float y0 = std::floor(ly);
+      const float wx = lx - x0;
+      const float wy = ly - y0;
+      const float * base = g.moving[level] + n * (height + 2) * paddedWidth * g.dimension;
+      for (int64_t a = 0; a < span; ++a)
+      {
+        const int64_t row =
+          height > 1 ? std::clamp<int64_t>(static_cast<int64_t>(y0) + a - g.radius, -1, height) + 1 : 1;
+        for (int64_t b = 0; b < span; ++b)
+        {
+          const int64_t column =
+            width > 1 ? std::clamp<int64_t>(static_cast<int64_t>(x0) + b - g.radius, -1, width) + 1 : 1;
+          const bool border = row == 0 || row == height + 1 || column == 0 || column == width + 1;
+          scratch[static_cast<size_t>(a * span + b)] =
+            border ? 0.0f : Dot(f, base + (row * paddedWidth + column) * g.dimension, g.dimension);
+        }
+      }
+      float * target = g.out + (n * channels + level * window * window) * plane + pixel;
+      for (int64_t i = 0; i < window; ++i)
+      {
+        for (int64_t j = 0; j < window; ++j)
+        {
+          const float * c = scratch + i * span + j;
+          const float top = c[0] + wx * (c[1] - c[0]);
+          const float bottom = c[span] + wx * (c[span + 1] - c[span]);
+          target[(i * window + j) * plane] = top + wy * (bottom - top);
+        }
+      }
+    }
+  }
 }
 
 } // namespace
@@ -134,7 +215,6 @@ OnDemandCorrelation::FusedLookup(const torch::Tensor & coordinates) const
   const int64_t span = window + 1;
   const int64_t levels = static_cast<int64_t>(m_Moving.size());
   const int64_t channels = levels * window * window;
-  const int64_t plane = m_Height * m_Width;
   auto output = torch::empty({ m_Batch, channels, m_Height, m_Width }, m_Fixed.options());
   const auto points = coordinates.to(torch::kFloat).contiguous();
   const float * coordinate = points.data_ptr<float>();
@@ -145,63 +225,13 @@ OnDemandCorrelation::FusedLookup(const torch::Tensor & coordinates) const
   {
     moving.push_back(level.data_ptr<float>());
   }
-  const int64_t dimension = m_Dimension;
-  const int radius = m_Radius;
-  // One task per row of fixed pixels; each pixel's neighbours are read in place (no gathered copy), so the
-  // work is the (2r+2)^2 dot products per pixel and level.
+  const RowLookup lookup{ m_Height, m_Width, m_Dimension, m_Radius, &m_LevelSizes, fixed, coordinate, moving.data(), out };
+  // One task per row of fixed pixels.
   at::parallel_for(0, m_Batch * m_Height, 1, [&](int64_t begin, int64_t end) {
     std::vector<float> correlation(static_cast<size_t>(span * span));
     for (int64_t task = begin; task < end; ++task)
     {
-      const int64_t n = task / m_Height;
-      const int64_t y = task % m_Height;
-      for (int64_t x = 0; x < m_Width; ++x)
-      {
-        const int64_t pixel = y * m_Width + x;
-        const float * f = fixed + ((n * m_Height + y) * m_Width + x) * dimension;
-        const float cx = coordinate[(n * 2) * plane + pixel];
-        const float cy = coordinate[(n * 2 + 1) * plane + pixel];
-        for (int64_t level = 0; level < levels; ++level)
-        {
-          const auto [height, width] = m_LevelSizes[static_cast<size_t>(level)];
-          const int64_t paddedWidth = width + 2;
-          const float scale = 1.0f / static_cast<float>(int64_t{ 1 } << level);
-          // As grid_sample with align_corners does, a level one pixel wide (high) is read at that pixel only.
-          // Coordinates far outside (or not finite) read only the zero border.
-          auto bounded = [](float value) { return std::isfinite(value) ? std::clamp(value, -1.0e6f, 1.0e6f) : -1.0e6f; };
-          const float lx = width > 1 ? bounded(cx * scale) : 0.0f;
-          const float ly = height > 1 ? bounded(cy * scale) : 0.0f;
-          const float x0 = std::floor(lx);
-          const float y0 = std::floor(ly);
-          const float wx = lx - x0;
-          const float wy = ly - y0;
-          const float * base = moving[static_cast<size_t>(level)] + n * (height + 2) * paddedWidth * dimension;
-          for (int64_t a = 0; a < span; ++a)
-          {
-            const int64_t row =
-              height > 1 ? std::clamp<int64_t>(static_cast<int64_t>(y0) + a - radius, -1, height) + 1 : 1;
-            for (int64_t b = 0; b < span; ++b)
-            {
-              const int64_t column =
-                width > 1 ? std::clamp<int64_t>(static_cast<int64_t>(x0) + b - radius, -1, width) + 1 : 1;
-              const bool border = row == 0 || row == height + 1 || column == 0 || column == width + 1;
-              correlation[static_cast<size_t>(a * span + b)] =
-                border ? 0.0f : Dot(f, base + (row * paddedWidth + column) * dimension, dimension);
-            }
-          }
-          float * target = out + (n * channels + level * window * window) * plane + pixel;
-          for (int64_t i = 0; i < window; ++i)
-          {
-            for (int64_t j = 0; j < window; ++j)
-            {
-              const float * c = correlation.data() + i * span + j;
-              const float top = c[0] + wx * (c[1] - c[0]);
-              const float bottom = c[span] + wx * (c[span + 1] - c[span]);
-              target[(i * window + j) * plane] = top + wy * (bottom - top);
-            }
-          }
-        }
-      }
+      CorrelateRow(lookup, task / m_Height, task % m_Height, correlation.data());
     }
   });
   return output;
