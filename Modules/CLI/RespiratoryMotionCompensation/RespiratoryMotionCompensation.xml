@@ -148,7 +148,7 @@
     <boolean>
       <name>skipZeroMotionCalibration</name>
       <label>Skip the zero-motion calibration</label>
-      <description><![CDATA[uraft: do not subtract the network's estimate for the reference frame registered to itself. The calibration removes the steady sub-pixel shift a trained network reports for a still pair (on the shipped model it lowers the benchmark's error from 2.33 to 2.04 px); it costs one extra refinement per sequence.]]></description>
+      <description><![CDATA[uraft: do not subtract the network's estimate for the reference frame registered to itself. The calibration removes the steady sub-pixel shift a trained network reports for a still pair (on an earlier model it lowered the benchmark's error from 2.33 to 2.04 px); it costs one extra refinement per sequence.]]></description>
       <longflag>skipZeroMotionCalibration</longflag>
       <default>false</default>
     </boolean>

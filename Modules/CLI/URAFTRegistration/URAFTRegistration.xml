@@ -102,7 +102,7 @@
     <boolean>
       <name>skipZeroMotionCalibration</name>
       <label>Skip the zero-motion calibration</label>
-      <description><![CDATA[uraft: do not subtract the network's estimate for the fixed image registered to itself. The calibration removes the steady sub-pixel shift a trained network reports for a still pair (on the shipped model it lowers the benchmark's error from 2.33 to 2.04 px); it costs one extra refinement per registration.]]></description>
+      <description><![CDATA[uraft: do not subtract the network's estimate for the fixed image registered to itself. The calibration removes the steady sub-pixel shift a trained network reports for a still pair (on an earlier model it lowered the benchmark's error from 2.33 to 2.04 px); it costs one extra refinement per registration.]]></description>
       <longflag>skipZeroMotionCalibration</longflag>
       <default>false</default>
     </boolean>
