@@ -235,9 +235,11 @@ Evaluate(const std::string & key, const MethodSettings & settings, const Dataset
 // ---- Memory curve
 
 MemoryPoint
-MeasureForwardPass(int size, CorrelationMode mode, const std::filesystem::path & modelPath, int threads,
-                   unsigned iterations)
+MeasureForwardPass(int size, CorrelationMode mode, const std::filesystem::path & modelPath,
+                   const MethodSettings & settings)
 {
+  const int threads = settings.threads;
+  const unsigned iterations = settings.iterations;
   SetMethodThreads(threads);
   Model model;
   if (!modelPath.empty())
@@ -250,7 +252,8 @@ MeasureForwardPass(int size, CorrelationMode mode, const std::filesystem::path &
     model.network = RAFT(RAFTConfiguration::For(RAFTVariant::Small));
     model.metadata.iterations = 12;
   }
-  FlowEstimator estimator(model);
+  FlowEstimator estimator(model, ParseDevice(settings.device));
+  estimator.SetPrecision(settings.precision);
   estimator.SetMemoryBudget(1e12);
   estimator.SetCorrelationMode(mode);
   estimator.SetIterations(static_cast<int>(iterations));
@@ -309,6 +312,7 @@ RunBenchmark(cli::Arguments & a)
   settings.fullModel = a.HasValue("fullModel") ? a.GetString("fullModel") : std::string();
   settings.iterations = static_cast<unsigned>(a.GetInt("iterations"));
   settings.precision = ParseInferencePrecision(a.GetString("precision"));
+  settings.device = a.GetString("device"); // checked where the networks load, in the (forked) runs
   settings.threads = threads;
   settings.scratchDirectory = output;
 
@@ -351,6 +355,7 @@ RunBenchmark(cli::Arguments & a)
   context.settings.push_back("threads: " + std::to_string(threads) + " (ITK, LibTorch, OpenCV), each run in " +
                              (isolate ? "its own child process" : "this process"));
   context.settings.push_back(std::string("warm start in sequences: ") + (warmStart ? "on" : "off"));
+  context.settings.push_back("U-RAFT device: " + settings.device);
   context.settings.push_back("U-RAFT precision: " + a.GetString("precision") +
                              (settings.precision == InferencePrecision::Auto
                                 ? std::string(CPUHasNativeBFloat16() ? " (bfloat16: " : " (float32: no ") +
@@ -498,7 +503,7 @@ RunBenchmark(cli::Arguments & a)
       for (auto mode : { CorrelationMode::AllPairs, CorrelationMode::OnDemand })
       {
         auto point = MemoryPoint::Deserialize(RunIsolated(
-          [&] { return MeasureForwardPass(size, mode, modelPath, threads, settings.iterations).Serialize(); },
+          [&] { return MeasureForwardPass(size, mode, modelPath, settings).Serialize(); },
           isolate));
         point.size = size;
         point.mode = ToString(mode);

@@ -54,6 +54,15 @@
       <constraints><minimum>0</minimum><maximum>100</maximum><step>1</step></constraints>
     </integer>
     <string-enumeration>
+      <name>device</name>
+      <label>U-RAFT device</label>
+      <description><![CDATA[Where the networks run: cpu, or cuda where LibTorch was built with CUDA (the report names the device; on a build without CUDA the U-RAFT methods report that CUDA is unavailable). Peak memory is the process's resident memory, not the GPU's.]]></description>
+      <longflag>device</longflag>
+      <default>cpu</default>
+      <element>cpu</element>
+      <element>cuda</element>
+    </string-enumeration>
+    <string-enumeration>
       <name>precision</name>
       <label>U-RAFT precision</label>
       <description><![CDATA[Arithmetic of the networks: auto (bfloat16 on a CPU that computes it natively, float32 elsewhere), float32 or bfloat16.]]></description>

@@ -88,7 +88,7 @@ class URAFTMethod : public Method
 {
 public:
   URAFTMethod(const std::filesystem::path & model, RAFTVariant variant, const MethodSettings & settings)
-    : m_Estimator(LoadModel(model))
+    : m_Estimator(LoadModel(model), ParseDevice(settings.device))
     , m_Settings(settings)
   {
     if (m_Estimator.GetModel().metadata.variant != variant)

@@ -31,6 +31,7 @@ struct MethodSettings
   unsigned iterations = 0;          ///< U-RAFT refinement iterations (0: the model's, or warmStartIterations)
   unsigned warmStartIterations = 1; ///< U-RAFT iterations from a warm start when `iterations` is 0 (as the pipeline)
   InferencePrecision precision = InferencePrecision::Auto; ///< of the U-RAFT networks
+  std::string device = "cpu";                              ///< where the U-RAFT networks run (uraft::ParseDevice)
   int threads = 2;
   std::filesystem::path scratchDirectory; ///< for elastix's files
 };
