@@ -238,9 +238,7 @@ MemoryPoint
 MeasureForwardPass(int size, CorrelationMode mode, const std::filesystem::path & modelPath,
                    const MethodSettings & settings)
 {
-  const int threads = settings.threads;
-  const unsigned iterations = settings.iterations;
-  SetMethodThreads(threads);
+  SetMethodThreads(settings.threads);
   Model model;
   if (!modelPath.empty())
   {
@@ -256,7 +254,7 @@ MeasureForwardPass(int size, CorrelationMode mode, const std::filesystem::path &
   estimator.SetPrecision(settings.precision);
   estimator.SetMemoryBudget(1e12);
   estimator.SetCorrelationMode(mode);
-  estimator.SetIterations(static_cast<int>(iterations));
+  estimator.SetIterations(static_cast<int>(settings.iterations));
   torch::manual_seed(1);
   const auto fixed = torch::rand({ size, size }) * 255.0;
   const auto moving = torch::roll(fixed, { 3, -2 }, { 0, 1 });

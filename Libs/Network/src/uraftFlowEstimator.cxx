@@ -207,11 +207,12 @@ torch::Tensor
 FlowEstimator::Estimate(const torch::Tensor & fixed, const torch::Tensor & moving, const torch::Tensor & initialFlow)
 {
   // Sequences register every frame to one reference through per-frame filters: encode it only when it changes.
-  const bool sameReference = m_ReferenceImage.defined() && m_ReferenceImage.sizes() == fixed.sizes() &&
-                             torch::equal(m_ReferenceImage, fixed.to(torch::kFloat));
+  const auto fixedFloat = fixed.to(torch::kFloat);
+  const bool sameReference = m_ReferenceImage.defined() && m_ReferenceImage.sizes() == fixedFloat.sizes() &&
+                             torch::equal(m_ReferenceImage, fixedFloat);
   if (!sameReference)
   {
-    SetReference(fixed);
+    SetReference(fixedFloat);
   }
   return EstimateToReference(moving, initialFlow);
 }
@@ -226,7 +227,7 @@ FlowEstimator::SetReference(const torch::Tensor & fixed)
     m_Reference = InFloat(m_Model.network->EncodeFixed(batch));
   }
   m_ReferenceSize = { fixed.size(0), fixed.size(1) };
-  m_ReferenceImage = fixed.to(torch::kFloat).clone();
+  m_ReferenceImage = fixed.to(torch::kFloat, /*non_blocking=*/false, /*copy=*/true);
   m_ZeroMotionResponse = torch::Tensor();
 }
 
