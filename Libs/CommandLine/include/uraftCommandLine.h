@@ -62,7 +62,7 @@ private:
 Arguments ParseArguments(const ModuleDescription & description, const std::vector<std::string> & args);
 
 /** Runs a command-line module described by `xml`:
- *  - `--help`/`-h` prints the usage, `--xml` prints the description, both exit 0;
+ *  - `--help`/`-h` prints the usage, `--xml` prints the description, `--version` the module's version; all exit 0;
  *  - `--echo` prints the parsed arguments, `--returnparameterfile FILE` receives `name = value` lines for the
  *    return parameters, `--processinformationaddress ADDR` is accepted and ignored;
  *  - every output path given is checked writable before `body` runs;

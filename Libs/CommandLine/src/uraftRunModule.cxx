@@ -18,6 +18,7 @@ struct StandardOptions
 {
   bool help = false;
   bool xml = false;
+  bool version = false;
   bool echo = false;
   std::optional<std::string> returnParameterFile;
   std::vector<std::string> moduleArguments;
@@ -54,6 +55,10 @@ StandardOptions SplitStandardOptions(const std::vector<std::string> & args)
     else if (arg == "--xml")
     {
       options.xml = true;
+    }
+    else if (arg == "--version")
+    {
+      options.version = true;
     }
     else if (arg == "--echo")
     {
@@ -172,6 +177,12 @@ int Run(std::string_view xml, const std::string & executable, const std::vector<
   if (options.help)
   {
     std::cout << description.Usage(executable);
+    std::cout.flush();
+    return 0;
+  }
+  if (options.version)
+  {
+    std::cout << executable << " version " << (description.version.empty() ? "unknown" : description.version) << "\n";
     std::cout.flush();
     return 0;
   }

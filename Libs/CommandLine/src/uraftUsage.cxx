@@ -144,7 +144,8 @@ std::string StandardOptions()
   return "Standard options:\n"
          "  -h, --help\n" +
          Wrap("Print this help and exit.", LineWidth, DetailIndent) + "  --xml\n" +
-         Wrap("Print the module description (Slicer XML) and exit.", LineWidth, DetailIndent) + "  --echo\n" +
+         Wrap("Print the module description (Slicer XML) and exit.", LineWidth, DetailIndent) + "  --version\n" +
+         Wrap("Print the module's version and exit.", LineWidth, DetailIndent) + "  --echo\n" +
          Wrap("Print the parsed parameters as name=value lines before running.", LineWidth, DetailIndent) +
          "  --returnparameterfile <file>\n" +
          Wrap("Write the returned values as name = value lines to this file on success.", LineWidth,

@@ -105,6 +105,15 @@ TEST(CommandLineRunModule, XmlPrintsTheDescriptionExactly)
   EXPECT_EQ(run.out, TestModuleXML);
 }
 
+TEST(CommandLineRunModule, VersionPrintsTheModulesVersion)
+{
+  const ModuleRun run = RunTestModule({ "--version" });
+  EXPECT_EQ(run.exitCode, 0);
+  EXPECT_FALSE(run.bodyCalled);
+  EXPECT_EQ(run.out, "TestRegistration version 1.2.3\n");
+  EXPECT_EQ(run.err, "");
+}
+
 TEST(CommandLineRunModule, UsageErrorsExitWithTwo)
 {
   const ModuleRun unknown = RunTestModule({ "a.mha", "b.mha", "--colour" });
