@@ -85,7 +85,7 @@ TEST(RespiratorySpectrum, FindsANonIntegerRateBetweenBins)
 {
   // 15 s at 8 fps: bins are 4 breaths/min apart, the rate lies between two of them.
   // (A slow rate needs a longer recording: 6.3 breaths/min over 30 s is about three breaths.)
-  for (const auto [rate, frames] : { std::pair{ 6.3, 240 }, { 13.7, 120 }, { 17.1, 120 }, { 25.4, 120 } })
+  for (const auto & [rate, frames] : { std::pair{ 6.3, 240 }, { 13.7, 120 }, { 17.1, 120 }, { 25.4, 120 } })
   {
     const Spectrum spectrum = ComputeSpectrum(Sine(rate, 8.0, frames, 2.0), 8.0);
     ASSERT_TRUE(spectrum.peakFound) << rate;
