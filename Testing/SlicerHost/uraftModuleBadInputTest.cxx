@@ -333,6 +333,17 @@ TEST(URAFTTrainBadInput, ConstantSequence)
   EXPECT_TRUE(SucceedsOrFailsCleanly(*module, c.commandLine, c.Run(), c.folder));
 }
 
+TEST(URAFTTrainBadInput, SmallestWarpLargerThanTheLargest)
+{
+  REQUIRE_MODULE("URAFTTrain");
+  Case c(*module);
+  c.commandLine.Set("warpPairAmplitude", "4");
+  c.commandLine.Set("warpPairMinimumAmplitude", "6");
+  const ProcessResult result = c.Run();
+  EXPECT_TRUE(FailsCleanly(*module, result, c.folder, 2));
+  EXPECT_NE(result.err.find("--warpPairMinimumAmplitude"), std::string::npos) << result.err;
+}
+
 TEST(URAFTTrainBadInput, FramesSmallerThanTheCrop)
 {
   REQUIRE_MODULE("URAFTTrain");

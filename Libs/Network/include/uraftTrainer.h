@@ -35,6 +35,14 @@ struct TrainingOptions
   double featureMatchingWeight = 0.0;
   double warpFlowWeight = 0.0;
   double warpPairAmplitude = 12.0; ///< pixels: largest component of the random warp
+  /** When positive (and below warpPairAmplitude), each warp pair's amplitude is drawn log-uniformly between this and
+   *  warpPairAmplitude, so that sub-pixel motions are as frequent as large ones (a fixed large amplitude makes them
+   *  rare and costs precision). */
+  double warpPairMinimumAmplitude = 0.0;
+  /** Share of warp-pair batches refined from the known warp plus a random smooth error of up to
+   *  perturbedStartAmplitude, as a sequence's warm start from the previous frame is: teaches the update to keep a
+   *  good start and correct what is left, with the warp's exact answer. */
+  double warpPairWarmStartFraction = 0.0;
   /** Multiplicative noise of each image of a warp pair, standing in for the speckle decorrelation of real motion
    *  (the batches' own speckle augmentation is much weaker). */
   double warpPairSpeckle = 0.25;
@@ -92,6 +100,8 @@ private:
   void SaveCheckpoint() const;
   /** A random smooth starting flow (N, 2, H, W) for perturbedStartFraction of the batches, else undefined. */
   torch::Tensor PerturbedStart(const torch::Tensor & fixed);
+  /** The random smooth warp (N, 2, H, W) of a batch of warp pairs, pixels. */
+  torch::Tensor WarpPairFlow(const torch::Tensor & images);
   /** The warp-pair terms for `images` (raw, N x 1 x H x W): adds them to `value` with their weights. */
   void AddWarpPairTerms(const torch::Tensor & images, LossValue & value);
 

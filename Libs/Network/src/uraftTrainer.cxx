@@ -5,6 +5,7 @@
 #include "uraftSpatialTransformer.h"
 
 #include <chrono>
+#include <cmath>
 #include <sstream>
 
 namespace uraft
@@ -232,13 +233,32 @@ Trainer::PerturbedStart(const torch::Tensor & fixed)
   return RandomSmoothFlow(fixed.size(0), fixed.size(2), fixed.size(3), amplitude, m_Random).to(fixed.options());
 }
 
+torch::Tensor
+Trainer::WarpPairFlow(const torch::Tensor & images)
+{
+  const int64_t batch = images.size(0);
+  const double smallest = m_Options.warpPairMinimumAmplitude;
+  if (smallest <= 0.0 || smallest >= m_Options.warpPairAmplitude)
+  {
+    return RandomSmoothFlow(batch, images.size(2), images.size(3), m_Options.warpPairAmplitude, m_Random)
+      .to(images.options());
+  }
+  // One amplitude per pair, log-uniform: every scale of motion is equally frequent.
+  std::uniform_real_distribution<double> logAmplitude(std::log(smallest), std::log(m_Options.warpPairAmplitude));
+  std::vector<float> amplitudes(static_cast<size_t>(batch));
+  for (auto & amplitude : amplitudes)
+  {
+    amplitude = static_cast<float>(std::exp(logAmplitude(m_Random)));
+  }
+  const auto scale = torch::from_blob(amplitudes.data(), { batch, 1, 1, 1 }, torch::kFloat).clone();
+  return (RandomSmoothFlow(batch, images.size(2), images.size(3), 1.0, m_Random) * scale).to(images.options());
+}
+
 void
 Trainer::AddWarpPairTerms(const torch::Tensor & images, LossValue & value)
 {
   // images(x + u(x)) is the fixed image of a pair whose moving image is `images`, with the known flow u.
-  const auto flow =
-    RandomSmoothFlow(images.size(0), images.size(2), images.size(3), m_Options.warpPairAmplitude, m_Random)
-      .to(images.options());
+  const auto flow = WarpPairFlow(images);
   AugmentationOptions augmentation = m_Options.augmentation;
   augmentation.speckleStandardDeviation = m_Options.warpPairSpeckle;
   const auto pair = Augment(TrainingSample{ WarpImage(images, flow), images, flow }, m_Random, augmentation);
@@ -254,7 +274,15 @@ Trainer::AddWarpPairTerms(const torch::Tensor & images, LossValue & value)
   value.total = value.total + m_Options.featureMatchingWeight * matching;
   if (flowTerm)
   {
-    const auto prediction = m_Model.network->Refine(encoding, movingFeatures, m_Options.iterations, {}, true, 0.0);
+    std::uniform_real_distribution<double> unit(0.0, 1.0);
+    torch::Tensor start;
+    if (m_Options.warpPairWarmStartFraction > 0.0 && unit(m_Random) < m_Options.warpPairWarmStartFraction)
+    {
+      const double error = m_Options.perturbedStartAmplitude * unit(m_Random);
+      const auto & truth = pair.trueFlow;
+      start = truth + RandomSmoothFlow(truth.size(0), truth.size(2), truth.size(3), error, m_Random).to(truth.options());
+    }
+    const auto prediction = m_Model.network->Refine(encoding, movingFeatures, m_Options.iterations, start, true, 0.0);
     const auto error = SequenceFlowError(prediction.flows, pair.trueFlow, m_Options.loss.gamma);
     value.warpFlowError = error.item<double>();
     value.total = value.total + m_Options.warpFlowWeight * error;

@@ -117,12 +117,15 @@ TEST(Trainer, FeatureMatchingTeachesTheEncoderToFindTheKnownMatch)
   ExpectFallsByAFifth(RunOnOneSample(options, &TrainingProgress::featureMatching), 5);
 }
 
-TEST(Trainer, WarpFlowTermTeachesTheFlowOfWarpPairs)
+TEST(Trainer, WarpFlowTermTeachesTheFlowOfWarpPairsAtEveryScaleAndFromWarmStarts)
 {
   TrainingOptions options = ShortRunOptions();
   options.warpFlowWeight = 1.0;
   options.warpPairAmplitude = 4.0;
-  ExpectFallsByAFifth(RunOnOneSample(options, &TrainingProgress::warpFlowError), 5);
+  options.warpPairMinimumAmplitude = 0.25;
+  options.warpPairWarmStartFraction = 0.5;
+  options.perturbedStartAmplitude = 2.0;
+  ExpectFallsByAFifth(RunOnOneSample(options, &TrainingProgress::warpFlowError), 8);
 }
 
 TEST(Trainer, ResumesFromItsCheckpoint)

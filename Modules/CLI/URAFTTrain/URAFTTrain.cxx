@@ -60,6 +60,10 @@ main(int argc, char * argv[])
     {
       throw cli::UsageError("--trainingPlot needs --log");
     }
+    if (a.GetDouble("warpPairMinimumAmplitude") > a.GetDouble("warpPairAmplitude"))
+    {
+      throw cli::UsageError("--warpPairMinimumAmplitude must not exceed --warpPairAmplitude");
+    }
     SetNumberOfThreads(a.GetInt("threads"));
 
     const auto sequencePaths = a.HasValue("trainingSequences") ? a.GetStringVector("trainingSequences")
@@ -126,6 +130,8 @@ main(int argc, char * argv[])
     options.featureMatchingWeight = a.GetDouble("featureMatchingWeight");
     options.warpFlowWeight = a.GetDouble("warpFlowWeight");
     options.warpPairAmplitude = a.GetDouble("warpPairAmplitude");
+    options.warpPairMinimumAmplitude = a.GetDouble("warpPairMinimumAmplitude");
+    options.warpPairWarmStartFraction = a.GetDouble("warpPairWarmStartFraction");
     options.warpPairSpeckle = a.GetDouble("warpPairSpeckle");
     options.validationInterval = a.GetInt("validationInterval");
     options.checkpointInterval = a.GetInt("checkpointInterval");

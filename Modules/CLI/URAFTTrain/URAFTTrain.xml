@@ -187,6 +187,22 @@
       <constraints><minimum>0</minimum><maximum>64</maximum></constraints>
     </double>
     <double>
+      <name>warpPairMinimumAmplitude</name>
+      <label>Warp-pair minimum amplitude</label>
+      <longflag>warpPairMinimumAmplitude</longflag>
+      <description><![CDATA[When positive, each warp pair's amplitude is drawn log-uniformly between this and --warpPairAmplitude, so that sub-pixel motions are as frequent as large ones; 0 keeps every pair at --warpPairAmplitude. Pixels]]></description>
+      <default>0</default>
+      <constraints><minimum>0</minimum><maximum>64</maximum></constraints>
+    </double>
+    <double>
+      <name>warpPairWarmStartFraction</name>
+      <label>Warp-pair warm-start fraction</label>
+      <longflag>warpPairWarmStartFraction</longflag>
+      <description><![CDATA[Share of warp pairs refined from the known warp plus a random smooth error of up to --perturbedStartAmplitude, as a sequence's warm start from the previous frame is]]></description>
+      <default>0</default>
+      <constraints><minimum>0</minimum><maximum>1</maximum></constraints>
+    </double>
+    <double>
       <name>warpPairSpeckle</name>
       <label>Warp-pair speckle</label>
       <longflag>warpPairSpeckle</longflag>
