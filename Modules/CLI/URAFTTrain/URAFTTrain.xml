@@ -198,7 +198,7 @@
       <name>warpPairWarmStartFraction</name>
       <label>Warp-pair warm-start fraction</label>
       <longflag>warpPairWarmStartFraction</longflag>
-      <description><![CDATA[Share of warp pairs refined from the known warp plus a random smooth error of up to --perturbedStartAmplitude, as a sequence's warm start from the previous frame is]]></description>
+      <description><![CDATA[Share of warp-pair batches refined from the known warp plus a random smooth error of up to --perturbedStartAmplitude, as a sequence's warm start from the previous frame is]]></description>
       <default>0</default>
       <constraints><minimum>0</minimum><maximum>1</maximum></constraints>
     </double>
