@@ -98,8 +98,9 @@ public:
 
 private:
   void SaveCheckpoint() const;
-  /** A random smooth starting flow (N, 2, H, W) for perturbedStartFraction of the batches, else undefined. */
-  torch::Tensor PerturbedStart(const torch::Tensor & fixed);
+  /** For `fraction` of the calls a random smooth flow shaped as `like` (N, 2, H, W) of up to perturbedStartAmplitude,
+   *  else undefined: the starts of perturbedStartFraction and the warm-start errors of warpPairWarmStartFraction. */
+  torch::Tensor PerturbedStart(double fraction, const torch::Tensor & like);
   /** The random smooth warp (N, 2, H, W) of a batch of warp pairs, pixels. */
   torch::Tensor WarpPairFlow(const torch::Tensor & images);
   /** The warp-pair terms for `images` (raw, N x 1 x H x W): adds them to `value` with their weights. */

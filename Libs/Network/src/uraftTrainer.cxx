@@ -175,7 +175,8 @@ Trainer::Step(const TrainingSample & raw)
   const auto fixed = Normalize(sample.fixed, m_Model);
   const auto moving = Normalize(sample.moving, m_Model);
 
-  auto forward = m_Model.network(fixed, moving, m_Options.iterations, PerturbedStart(fixed));
+  auto forward =
+    m_Model.network(fixed, moving, m_Options.iterations, PerturbedStart(m_Options.perturbedStartFraction, fixed));
   auto value = DirectionalLoss(forward.flows, fixed, moving, m_Options.loss);
   if (m_Options.loss.cyclic)
   {
@@ -222,15 +223,15 @@ RandomSmoothFlow(int64_t batch, int64_t height, int64_t width, double amplitude,
 }
 
 torch::Tensor
-Trainer::PerturbedStart(const torch::Tensor & fixed)
+Trainer::PerturbedStart(double fraction, const torch::Tensor & like)
 {
   std::uniform_real_distribution<double> unit(0.0, 1.0);
-  if (m_Options.perturbedStartFraction <= 0.0 || unit(m_Random) >= m_Options.perturbedStartFraction)
+  if (fraction <= 0.0 || unit(m_Random) >= fraction)
   {
     return {};
   }
   const double amplitude = m_Options.perturbedStartAmplitude * unit(m_Random);
-  return RandomSmoothFlow(fixed.size(0), fixed.size(2), fixed.size(3), amplitude, m_Random).to(fixed.options());
+  return RandomSmoothFlow(like.size(0), like.size(2), like.size(3), amplitude, m_Random).to(like.options());
 }
 
 torch::Tensor
@@ -274,13 +275,11 @@ Trainer::AddWarpPairTerms(const torch::Tensor & images, LossValue & value)
   value.total = value.total + m_Options.featureMatchingWeight * matching;
   if (flowTerm)
   {
-    std::uniform_real_distribution<double> unit(0.0, 1.0);
-    torch::Tensor start;
-    if (m_Options.warpPairWarmStartFraction > 0.0 && unit(m_Random) < m_Options.warpPairWarmStartFraction)
+    // A warm start: the known warp with a random smooth error, as the previous frame's field is.
+    auto start = PerturbedStart(m_Options.warpPairWarmStartFraction, pair.trueFlow);
+    if (start.defined())
     {
-      const double error = m_Options.perturbedStartAmplitude * unit(m_Random);
-      const auto & truth = pair.trueFlow;
-      start = truth + RandomSmoothFlow(truth.size(0), truth.size(2), truth.size(3), error, m_Random).to(truth.options());
+      start = start + pair.trueFlow;
     }
     const auto prediction = m_Model.network->Refine(encoding, movingFeatures, m_Options.iterations, start, true, 0.0);
     const auto error = SequenceFlowError(prediction.flows, pair.trueFlow, m_Options.loss.gamma);
