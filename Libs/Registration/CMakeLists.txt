@@ -4,16 +4,19 @@
 # URAFTRegistration (the executable).
 add_library(URAFTRegistrationLib STATIC
   src/uraftDemonsRegistration.cxx
-  src/uraftTensorImageBridge.cxx)
+  src/uraftTensorImageBridge.cxx
+  src/uraftVariationalRefinement.cxx)
 target_include_directories(URAFTRegistrationLib PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
-target_link_libraries(URAFTRegistrationLib PUBLIC URAFTCommon URAFTNetwork ${ITK_LIBRARIES})
+target_link_libraries(URAFTRegistrationLib PUBLIC URAFTCommon URAFTNetwork ${ITK_LIBRARIES}
+  PRIVATE opencv_core opencv_imgproc opencv_video)
 uraft_target_warnings(URAFTRegistrationLib)
 
 if(BUILD_TESTING)
   set(URAFTRegistrationTests_SOURCES
     test/uraftDemonsRegistrationTest.cxx
-    test/itkURAFTImageRegistrationFilterTest.cxx)
+    test/itkURAFTImageRegistrationFilterTest.cxx
+    test/uraftVariationalRefinementTest.cxx)
   uraft_add_gtest(URAFTRegistrationTests
     SOURCES ${URAFTRegistrationTests_SOURCES}
     LIBRARIES URAFTRegistrationLib URAFTMetrics)

@@ -21,11 +21,11 @@ run("${BIN}/SimulateRespiratoryUltrasound"
   --returnparameterfile "${OUT}/simulation.txt")
 
 message(STATUS "Compensating respiratory motion with the shipped U-RAFT model")
-# Every frame from zero motion in one refinement iteration: measured against the simulation's ground truth, the
-# shipped model drifts from a warm start and gains nothing from more iterations (Docs/Results.md).
+# The command's defaults: each frame warm-started from the previous one's field, one refinement iteration of the
+# network, then the variational refinement of its field at full resolution (Docs/Results.md).
 run("${BIN}/RespiratoryMotionCompensation"
   --inputSequence "${OUT}/lung.igs.mha"
-  --registrationMethod uraft --coldStart --iterations 1
+  --registrationMethod uraft
   --outputSequence "${OUT}/lung-compensated.igs.mha"
   --outputDisplacementFieldSequence "${OUT}/lung-displacement.mha"
   --outputTable "${OUT}/lung-motion.csv"

@@ -1,5 +1,6 @@
 # URAFTBenchmark: accuracy, speed and memory of U-RAFT and the classical baselines on data with exact ground truth.
-# URAFTMicroBenchmarks: Google Benchmark timings of the network's parts (when Google Benchmark is installed).
+# URAFTMicroBenchmarks: Google Benchmark timings of the network's parts and of the variational refinement (when
+# Google Benchmark is installed).
 find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc imgcodecs video)
 
 set(URAFTBenchmark_LIBRARIES
@@ -37,6 +38,6 @@ set_tests_properties(URAFTBenchmarkRecordingsSmoke PROPERTIES LABELS "SharedData
 
 if(benchmark_FOUND)
   add_executable(URAFTMicroBenchmarks URAFTMicroBenchmarks.cxx)
-  target_link_libraries(URAFTMicroBenchmarks PRIVATE URAFTNetwork benchmark::benchmark)
+  target_link_libraries(URAFTMicroBenchmarks PRIVATE URAFTNetwork URAFTRegistrationLib benchmark::benchmark)
   uraft_executable_defaults(URAFTMicroBenchmarks)
 endif()

@@ -79,6 +79,13 @@
       <longflag>warmStart</longflag>
       <default>true</default>
     </boolean>
+    <boolean>
+      <name>skipVariationalRefinement</name>
+      <label>Skip the variational refinement</label>
+      <description><![CDATA[Measure U-RAFT's network alone: without the full-resolution variational refinement of its fields that the filter and the pipeline apply by default.]]></description>
+      <longflag>skipVariationalRefinement</longflag>
+      <default>false</default>
+    </boolean>
     <integer>
       <name>threads</name>
       <label>Threads</label>

@@ -1,13 +1,15 @@
 // Timings of U-RAFT's parts with Google Benchmark, on 2 threads: encoder, correlation (all-pairs build and lookup
 // against the on-demand lookup), one update step, and a whole frame of a sequence (reference encoded once, warm
-// start from the previous flow) in float32 and in bfloat16.
+// start from the previous flow) in float32 and in bfloat16; and the variational refinement of the filter's field.
 //   URAFTMicroBenchmarks [--benchmark_filter=...]   (untrained weights: timings do not depend on them)
 
 #include "uraftCorrelationPyramid.h"
 #include "uraftFlowEstimator.h"
 #include "uraftOnDemandCorrelation.h"
 #include "uraftRAFT.h"
+#include "uraftTensorImageBridge.h"
 #include "uraftUpdateBlock.h"
+#include "uraftVariationalRefinement.h"
 
 #include <benchmark/benchmark.h>
 
@@ -186,6 +188,30 @@ WholeFrameCold(benchmark::State & state)
   state.counters["frames/s"] = benchmark::Counter(static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
 }
 
+/** uraft::RefineDisplacementField on a range(0)-pixel square pair shifted by (2, 1) pixels, from zero motion, over
+ *  range(1) pyramid levels. */
+void
+VariationalRefinement(benchmark::State & state)
+{
+  Setup();
+  const auto size = state.range(0);
+  auto texture = torch::nn::functional::avg_pool2d(torch::rand({ 1, 1, size + 2, size + 2 }) * 255,
+                                                   torch::nn::functional::AvgPool2dFuncOptions(3).stride(1));
+  texture = texture.squeeze();
+  auto grid = ImageType::New();
+  grid->SetRegions(ImageType::SizeType{ { static_cast<unsigned>(size), static_cast<unsigned>(size) } });
+  const auto fixed = TensorToImage(texture, grid);
+  const auto moving = TensorToImage(torch::roll(texture, { 1, 2 }, { 0, 1 }), grid);
+  const auto start = FlowToDisplacementField(torch::zeros({ 2, size, size }), grid);
+  VariationalRefinementParameters parameters;
+  parameters.pyramidLevels = static_cast<int>(state.range(1));
+  for (auto _ : state)
+  {
+    benchmark::DoNotOptimize(RefineDisplacementField(fixed, moving, start, parameters));
+  }
+  state.SetLabel(std::to_string(parameters.pyramidLevels) + " levels");
+}
+
 } // namespace
 
 BENCHMARK(Encoder)->Arg(256)->Unit(benchmark::kMillisecond);
@@ -205,5 +231,6 @@ BENCHMARK(WholeFrame)
   ->Unit(benchmark::kMillisecond)
   ->UseRealTime();
 BENCHMARK(WholeFrameCold)->Arg(256)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(VariationalRefinement)->Args({ 256, 1 })->Args({ 256, 3 })->Unit(benchmark::kMillisecond)->UseRealTime();
 
 BENCHMARK_MAIN();

@@ -5,6 +5,7 @@
 #include "uraftImageIO.h"
 #include "uraftModelFile.h"
 #include "uraftTensorImageBridge.h"
+#include "uraftVariationalRefinement.h"
 
 #include <opencv2/core.hpp>
 #include <opencv2/video/tracking.hpp>
@@ -107,7 +108,9 @@ public:
     m_Estimator.SetIterations(
       static_cast<int>(initial && m_Settings.iterations == 0 ? m_Settings.warmStartIterations : m_Settings.iterations));
     const auto flow = m_Estimator.Estimate(ImageToTensor(pair.fixed), ImageToTensor(pair.moving), start);
-    return FlowToDisplacementField(flow, pair.fixed);
+    auto field = FlowToDisplacementField(flow, pair.fixed);
+    // As itk::URAFTImageRegistrationFilter does (the benchmark's pairs share one grid).
+    return m_Settings.variationalRefinement ? RefineDisplacementField(pair.fixed, pair.moving, field) : field;
   }
 
   bool WarmStarts() const override { return true; }

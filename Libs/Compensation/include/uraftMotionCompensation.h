@@ -55,6 +55,9 @@ struct CompensationParameters
   /** uraft: subtract the network's estimate for the reference registered to itself from every frame's
    *  (itk::URAFTImageRegistrationFilter::SetZeroMotionCalibration). */
   bool zeroMotionCalibration = true;
+  /** uraft: refine each network field at full resolution by variational optical flow
+   *  (itk::URAFTImageRegistrationFilter::SetVariationalRefinement). */
+  bool variationalRefinement = true;
   /** uraft: arithmetic of the network (itk::URAFTImageRegistrationFilter::SetPrecision). */
   InferencePrecision precision = InferencePrecision::Auto;
   /** uraft: LibTorch threads (0: all cores). The demons use ITK's global default number of threads. */

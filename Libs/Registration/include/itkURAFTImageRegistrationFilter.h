@@ -5,6 +5,7 @@
 #include "itkVector.h"
 
 #include "uraftFlowEstimator.h"
+#include "uraftVariationalRefinement.h"
 
 #include <memory>
 #include <string>
@@ -21,7 +22,9 @@ namespace itk
  *
  * Spacing, origin and direction are honoured: a moving image on another grid is first resampled onto the fixed
  * grid (linear, zero outside). Any image of at least 16 x 16 pixels is accepted. An initial displacement field
- * (for example the previous frame's in a sequence) warm-starts the network's refinement.
+ * (for example the previous frame's in a sequence) warm-starts the network's refinement. The network's field, which it
+ * estimates at 1/8 resolution, is then refined at full resolution by variational optical flow
+ * (uraft::RefineDisplacementField; on by default, SetVariationalRefinement).
  *
  * The network is given either as a model file (SetModelFileName; by default the model shipped with the project)
  * or as a shared uraft::FlowEstimator (SetFlowEstimator), which lets many filters of a sequence share one loaded
@@ -78,6 +81,20 @@ public:
    *  native bfloat16 and in float32 elsewhere. */
   itkSetEnumMacro(Precision, uraft::InferencePrecision);
   itkGetEnumMacro(Precision, uraft::InferencePrecision);
+  /** Refine the network's field by variational optical flow at full resolution (on by default). */
+  itkSetMacro(VariationalRefinement, bool);
+  itkGetConstMacro(VariationalRefinement, bool);
+  itkBooleanMacro(VariationalRefinement);
+  /** Settings of that refinement (uraft::VariationalRefinementParameters' defaults unless set). */
+  void SetVariationalRefinementParameters(const uraft::VariationalRefinementParameters & parameters)
+  {
+    m_VariationalRefinementParameters = parameters;
+    this->Modified();
+  }
+  const uraft::VariationalRefinementParameters & GetVariationalRefinementParameters() const
+  {
+    return m_VariationalRefinementParameters;
+  }
   /** LibTorch intra-op threads; 0 uses every hardware thread. */
   itkSetMacro(NumberOfThreads, int);
   itkGetConstMacro(NumberOfThreads, int);
@@ -115,6 +132,8 @@ private:
   double m_ConvergenceTolerance{ 0.0 };
   bool m_ZeroMotionCalibration{ true };
   uraft::InferencePrecision m_Precision{ uraft::InferencePrecision::Auto };
+  bool m_VariationalRefinement{ true };
+  uraft::VariationalRefinementParameters m_VariationalRefinementParameters;
   int m_NumberOfThreads{ 0 };
   std::string m_Device{ "cpu" };
   double m_MemoryBudget{ 4.0e9 };

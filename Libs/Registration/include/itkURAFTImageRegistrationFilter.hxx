@@ -190,9 +190,14 @@ URAFTImageRegistrationFilter<TFixedImage, TMovingImage, TDisplacementField>::Gen
     itkExceptionMacro(<< "U-RAFT registration failed: " << error.what());
   }
   m_IterationsRun = static_cast<unsigned int>(estimator->LastIterations());
-  this->UpdateProgress(0.9f);
+  this->UpdateProgress(0.8f);
 
   auto field = uraft::FlowToDisplacementField(flow, fixed);
+  if (m_VariationalRefinement)
+  {
+    field = uraft::RefineDisplacementField(fixed, moving, field, m_VariationalRefinementParameters);
+  }
+  this->UpdateProgress(0.95f);
   DisplacementFieldType * output = this->GetOutput();
   output->SetBufferedRegion(output->GetRequestedRegion());
   output->Allocate();
@@ -210,6 +215,7 @@ URAFTImageRegistrationFilter<TFixedImage, TMovingImage, TDisplacementField>::Pri
   os << indent << "ConvergenceTolerance: " << m_ConvergenceTolerance << std::endl;
   os << indent << "ZeroMotionCalibration: " << (m_ZeroMotionCalibration ? "On" : "Off") << std::endl;
   os << indent << "Precision: " << uraft::ToString(m_Precision) << std::endl;
+  os << indent << "VariationalRefinement: " << (m_VariationalRefinement ? "On" : "Off") << std::endl;
   os << indent << "NumberOfThreads: " << m_NumberOfThreads << std::endl;
   os << indent << "Device: " << m_Device << std::endl;
   os << indent << "MemoryBudget: " << m_MemoryBudget << std::endl;

@@ -2,6 +2,7 @@
 
 #include "itkURAFTImageRegistrationFilter.h"
 
+#include "uraftRegistrationMetrics.h"
 #include "uraftSyntheticImages.h"
 
 #include "itkWarpImageFilter.h"
@@ -87,6 +88,7 @@ TEST(URAFTImageRegistrationFilter, PrecisionReachesTheNetwork)
     filter->SetFixedImage(fixed);
     filter->SetMovingImage(moving);
     filter->SetModelFileName(UntrainedModelFile().string());
+    filter->VariationalRefinementOff(); // the network's own output
     EXPECT_EQ(filter->GetPrecision(), InferencePrecision::Auto);
     filter->SetPrecision(precision);
     filter->Update();
@@ -100,6 +102,37 @@ TEST(URAFTImageRegistrationFilter, PrecisionReachesTheNetwork)
   const auto reduced = run(InferencePrecision::BFloat16);
   EXPECT_FALSE(torch::equal(single, reduced));
   EXPECT_LT((single - reduced).abs().mean().item<double>(), 0.02);
+}
+
+TEST(URAFTImageRegistrationFilter, RefinesTheNetworksFieldVariationallyByDefault)
+{
+  synthetic::Grid grid;
+  grid.degrees = 20.0;
+  const auto moving = synthetic::MakeSpeckleImage(grid);
+  const auto centre = synthetic::Centre(moving);
+  const double c[2] = { centre[0], centre[1] };
+  const double amplitude[2] = { 0.6, -0.45 }; // 2 and 1.5 pixels
+  const auto truth = synthetic::MakeBumpField(moving, c, amplitude, 12.0);
+  const auto fixed = synthetic::Warp(moving, truth);
+  const MetricRegion interior{ nullptr, 8 };
+  auto run = [&](bool refine) {
+    auto filter = FilterType::New();
+    filter->SetFixedImage(fixed);
+    filter->SetMovingImage(moving);
+    filter->SetModelFileName(UntrainedModelFile().string());
+    EXPECT_TRUE(filter->GetVariationalRefinement());
+    filter->SetVariationalRefinement(refine);
+    filter->Update();
+    std::ostringstream description;
+    filter->Print(description);
+    EXPECT_NE(description.str().find(std::string("VariationalRefinement: ") + (refine ? "On" : "Off")),
+              std::string::npos);
+    return MeanEndPointError(filter->GetOutput(), truth, interior);
+  };
+  // The untrained network finds nothing; the refinement finds the bump from there.
+  const double network = run(false);
+  const double refined = run(true);
+  EXPECT_LT(refined, 0.3 * network) << network << " -> " << refined << " mm";
 }
 
 TEST(URAFTImageRegistrationFilter, ConvertsPixelsToMillimetresWithDirection)

@@ -1,0 +1,131 @@
+// Full-resolution variational refinement of a displacement field: accuracy from a coarse start, the physical
+// convention on a rotated anisotropic grid, and errors.
+
+#include "uraftVariationalRefinement.h"
+
+#include "uraftImageIO.h"
+#include "uraftRegistrationMetrics.h"
+#include "uraftSyntheticImages.h"
+
+#include <gtest/gtest.h>
+
+namespace
+{
+
+using namespace uraft;
+
+/** A field of one physical vector on `grid`. */
+DisplacementFieldType::Pointer
+UniformField(const itk::ImageBase<2> * grid, double x, double y)
+{
+  auto field = DisplacementFieldType::New();
+  field->CopyInformation(grid);
+  field->SetRegions(grid->GetLargestPossibleRegion());
+  field->Allocate();
+  VectorType u;
+  u[0] = static_cast<float>(x);
+  u[1] = static_cast<float>(y);
+  field->FillBuffer(u);
+  return field;
+}
+
+/** Sum of two fields on one grid. */
+DisplacementFieldType::Pointer
+Add(const DisplacementFieldType * a, const DisplacementFieldType * b)
+{
+  auto sum = UniformField(a, 0.0, 0.0);
+  const auto count = a->GetBufferedRegion().GetNumberOfPixels();
+  for (size_t i = 0; i < count; ++i)
+  {
+    sum->GetBufferPointer()[i] = a->GetBufferPointer()[i] + b->GetBufferPointer()[i];
+  }
+  return sum;
+}
+
+struct Pair
+{
+  ImageType::Pointer fixed, moving;
+  DisplacementFieldType::Pointer truth;
+};
+
+/** fixed(x) = moving(x + u(x)) for a smooth bump u of about two pixels at its peak. */
+Pair
+BumpPair(const synthetic::Grid & grid)
+{
+  Pair pair;
+  pair.moving = synthetic::MakeSpeckleImage(grid);
+  const auto centre = synthetic::Centre(pair.moving);
+  const double c[2] = { centre[0], centre[1] };
+  const double amplitude[2] = { 2.0 * grid.spacing[0], -1.5 * grid.spacing[1] };
+  pair.truth = synthetic::MakeBumpField(pair.moving, c, amplitude, 0.3 * grid.nx * grid.spacing[0]);
+  pair.fixed = synthetic::Warp(pair.moving, pair.truth);
+  return pair;
+}
+
+const MetricRegion Interior{ nullptr, 8 };
+
+} // namespace
+
+TEST(VariationalRefinement, RecoversSubPixelDetailACoarseFieldMisses)
+{
+  const auto pair = BumpPair({});
+  // The start misses the bump and carries a constant error of about 0.6 pixels.
+  const auto start = UniformField(pair.fixed, 0.15, 0.1);
+  const double before = MeanEndPointError(start, pair.truth, Interior);
+  const auto refined = RefineDisplacementField(pair.fixed, pair.moving, start);
+  const double after = MeanEndPointError(refined, pair.truth, Interior);
+  EXPECT_TRUE(SameGrid(refined, pair.fixed));
+  EXPECT_LT(after, 0.25 * before) << before << " -> " << after << " mm";
+}
+
+TEST(VariationalRefinement, KeepsAGoodFieldAndAStillPairStill)
+{
+  const auto pair = BumpPair({});
+  const auto kept = RefineDisplacementField(pair.fixed, pair.moving, pair.truth);
+  EXPECT_LT(MeanEndPointError(kept, pair.truth, Interior), 0.1 * 0.3); // a tenth of a pixel
+
+  const auto still = RefineDisplacementField(pair.moving, pair.moving, UniformField(pair.moving, 0.0, 0.0));
+  EXPECT_LT(MeanDisplacementMagnitude(still, Interior), 0.02 * 0.3);
+}
+
+TEST(VariationalRefinement, WorksInMillimetresOnARotatedAnisotropicGrid)
+{
+  synthetic::Grid grid;
+  grid.degrees = 35.0;
+  grid.spacing[0] = 0.2;
+  grid.spacing[1] = 0.45;
+  const auto pair = BumpPair(grid);
+  const auto start = UniformField(pair.fixed, 0.0, 0.0);
+  const double before = MeanEndPointError(start, pair.truth, Interior);
+  const auto refined = RefineDisplacementField(pair.fixed, pair.moving, start);
+  EXPECT_LT(MeanEndPointError(refined, pair.truth, Interior), 0.3 * before);
+}
+
+TEST(VariationalRefinement, IgnoresAGainChange)
+{
+  const auto pair = BumpPair({});
+  const auto brighter = synthetic::MakeSpeckleImage({}); // pair.moving's pixels, then a gain and an offset
+  for (size_t i = 0; i < brighter->GetBufferedRegion().GetNumberOfPixels(); ++i)
+  {
+    brighter->GetBufferPointer()[i] = 1.6F * brighter->GetBufferPointer()[i] + 20.0F;
+  }
+  const auto start = UniformField(pair.fixed, 0.15, 0.1);
+  const double before = MeanEndPointError(start, pair.truth, Interior);
+  const auto refined = RefineDisplacementField(pair.fixed, brighter, start);
+  EXPECT_LT(MeanEndPointError(refined, pair.truth, Interior), 0.3 * before);
+}
+
+TEST(VariationalRefinement, NoIterationsReturnTheFieldAndSizesMustAgree)
+{
+  const auto pair = BumpPair({});
+  VariationalRefinementParameters none;
+  none.fixedPointIterations = 0;
+  const auto start = Add(pair.truth, UniformField(pair.fixed, 0.1, 0.0));
+  const auto same = RefineDisplacementField(pair.fixed, pair.moving, start, none);
+  EXPECT_LT(MeanEndPointError(same, start), 1e-6);
+
+  synthetic::Grid smaller;
+  smaller.nx = 64;
+  const auto other = synthetic::MakeSpeckleImage(smaller);
+  EXPECT_THROW(RefineDisplacementField(pair.fixed, other, pair.truth), std::invalid_argument);
+}
