@@ -10,6 +10,8 @@
 
 #include <gtest/gtest.h>
 
+#include <iostream>
+
 namespace
 {
 
@@ -58,6 +60,7 @@ TEST(URAFTModelQuality, FilterIdentityPairGivesANearZeroField)
   synthetic::Grid grid;
   const auto image = synthetic::MakeSpeckleImage(grid);
   const auto field = Register(image, image);
+  std::cout << "identity pair: mean displacement " << MeanDisplacementMagnitude(field) << " mm\n";
   EXPECT_LT(MeanDisplacementMagnitude(field), 0.3 * grid.spacing[0]);
 }
 
@@ -83,6 +86,8 @@ TEST(URAFTModelQuality, FilterRecoversATranslationAndASmoothDeformation)
   const auto deformed = synthetic::Warp(moving, bump);
   const auto identity = EndPointError(synthetic::MakeBumpField(moving, c, anywhere, 6.0), bump, region).mean;
   const auto error = EndPointError(Register(deformed, moving), bump, region).mean;
+  std::cout << "translation of " << std::hypot(shift[0], shift[1]) << " mm: EPE " << translationError.mean
+            << " mm; bump: EPE " << error << " mm (identity " << identity << " mm)\n";
   EXPECT_LT(error, 0.4 * identity) << "identity EPE " << identity;
 }
 
@@ -121,5 +126,7 @@ TEST(URAFTModelQuality, FilterBeatsDiffeomorphicDemonsOnSimulatedUltrasound)
     uraftError += EndPointError(Register(fixed, moving), truth, region).mean;
     demonsError += EndPointError(RegisterWithDemons(fixed, moving), truth, region).mean;
   }
+  std::cout << "breathing pairs: U-RAFT " << uraftError / 3 << " mm, diffeomorphic demons " << demonsError / 3
+            << " mm\n";
   EXPECT_LT(uraftError, demonsError) << "U-RAFT " << uraftError / 3 << " mm, demons " << demonsError / 3 << " mm";
 }
