@@ -195,7 +195,14 @@ URAFTImageRegistrationFilter<TFixedImage, TMovingImage, TDisplacementField>::Gen
   auto field = uraft::FlowToDisplacementField(flow, fixed);
   if (m_VariationalRefinement)
   {
-    field = uraft::RefineDisplacementField(fixed, moving, field, m_VariationalRefinementParameters);
+    try
+    {
+      field = uraft::RefineDisplacementField(fixed, moving, field, m_VariationalRefinementParameters);
+    }
+    catch (const std::exception & error)
+    {
+      itkExceptionMacro(<< "variational refinement failed: " << error.what());
+    }
   }
   this->UpdateProgress(0.95f);
   DisplacementFieldType * output = this->GetOutput();
@@ -215,7 +222,10 @@ URAFTImageRegistrationFilter<TFixedImage, TMovingImage, TDisplacementField>::Pri
   os << indent << "ConvergenceTolerance: " << m_ConvergenceTolerance << std::endl;
   os << indent << "ZeroMotionCalibration: " << (m_ZeroMotionCalibration ? "On" : "Off") << std::endl;
   os << indent << "Precision: " << uraft::ToString(m_Precision) << std::endl;
-  os << indent << "VariationalRefinement: " << (m_VariationalRefinement ? "On" : "Off") << std::endl;
+  const auto & refinement = m_VariationalRefinementParameters;
+  os << indent << "VariationalRefinement: " << (m_VariationalRefinement ? "On" : "Off") << " ("
+     << refinement.pyramidLevels << " levels, " << refinement.fixedPointIterations << " x "
+     << refinement.sorIterations << " iterations, smoothness " << refinement.smoothnessWeight << ")" << std::endl;
   os << indent << "NumberOfThreads: " << m_NumberOfThreads << std::endl;
   os << indent << "Device: " << m_Device << std::endl;
   os << indent << "MemoryBudget: " << m_MemoryBudget << std::endl;
