@@ -155,7 +155,7 @@
     <boolean>
       <name>skipVariationalRefinement</name>
       <label>Skip the variational refinement</label>
-      <description><![CDATA[uraft: keep the network's field as it is. By default the field, which the network estimates at 1/8 resolution, is refined at full resolution by variational optical flow (intensity and gradient constancy with a smoothness term, OpenCV's VariationalRefinement, coarse to fine over three levels); on the benchmark this lowers the error from 1.44 to 1.07 px at about 14 ms per 256 x 256 frame.]]></description>
+      <description><![CDATA[uraft: keep the network's field as it is. By default the field, which the network estimates at 1/8 resolution, is refined at full resolution by variational optical flow (intensity and gradient constancy with a smoothness term, OpenCV's VariationalRefinement, coarse to fine over three levels); on the benchmark this lowers the error from 1.44 to 1.07 px, for 16-20 ms more per 256 x 256 frame on two cores.]]></description>
       <longflag>skipVariationalRefinement</longflag>
       <default>false</default>
     </boolean>
