@@ -9,6 +9,8 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+
 namespace
 {
 
@@ -113,6 +115,21 @@ TEST(VariationalRefinement, IgnoresAGainChange)
   const double before = MeanEndPointError(start, pair.truth, Interior);
   const auto refined = RefineDisplacementField(pair.fixed, brighter, start);
   EXPECT_LT(MeanEndPointError(refined, pair.truth, Interior), 0.3 * before);
+}
+
+TEST(VariationalRefinement, LeavesItsInputsUntouched)
+{
+  const auto pair = BumpPair({});
+  const auto fixedCopy = synthetic::Warp(pair.moving, pair.truth); // the same pixels as pair.fixed
+  const auto movingCopy = synthetic::MakeSpeckleImage({});
+  const auto start = UniformField(pair.fixed, 0.15, 0.1);
+  RefineDisplacementField(pair.fixed, pair.moving, start);
+  const auto count = pair.fixed->GetBufferedRegion().GetNumberOfPixels();
+  EXPECT_TRUE(std::equal(pair.fixed->GetBufferPointer(), pair.fixed->GetBufferPointer() + count,
+                         fixedCopy->GetBufferPointer()));
+  EXPECT_TRUE(std::equal(pair.moving->GetBufferPointer(), pair.moving->GetBufferPointer() + count,
+                         movingCopy->GetBufferPointer()));
+  EXPECT_LT(MeanEndPointError(start, UniformField(pair.fixed, 0.15, 0.1)), 1e-9);
 }
 
 TEST(VariationalRefinement, NoIterationsReturnTheFieldAndSizesMustAgree)
