@@ -188,7 +188,7 @@ WholeFrameCold(benchmark::State & state)
   state.counters["frames/s"] = benchmark::Counter(static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
 }
 
-/** uraft::RefineDisplacementField on a range(0)-pixel square pair shifted by (2, 1) pixels, from zero motion, over
+/** uraft::RefineFlow (as the filter calls it) on a range(0)-pixel square pair shifted by (2, 1) pixels, from zero motion, over
  *  range(1) pyramid levels. */
 void
 VariationalRefinement(benchmark::State & state)
@@ -202,12 +202,12 @@ VariationalRefinement(benchmark::State & state)
   grid->SetRegions(ImageType::SizeType{ { static_cast<unsigned>(size), static_cast<unsigned>(size) } });
   const auto fixed = TensorToImage(texture, grid);
   const auto moving = TensorToImage(torch::roll(texture, { 1, 2 }, { 0, 1 }), grid);
-  const auto start = FlowToDisplacementField(torch::zeros({ 2, size, size }), grid);
+  const auto start = torch::zeros({ 2, size, size });
   VariationalRefinementParameters parameters;
   parameters.pyramidLevels = static_cast<int>(state.range(1));
   for (auto _ : state)
   {
-    benchmark::DoNotOptimize(RefineDisplacementField(fixed, moving, start, parameters));
+    benchmark::DoNotOptimize(RefineFlow(fixed, moving, start, parameters));
   }
   state.SetLabel(std::to_string(parameters.pyramidLevels) + " levels");
 }

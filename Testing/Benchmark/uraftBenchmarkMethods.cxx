@@ -107,10 +107,12 @@ public:
     const torch::Tensor start = initial ? DisplacementFieldToFlow(initial) : torch::Tensor();
     m_Estimator.SetIterations(
       static_cast<int>(initial && m_Settings.iterations == 0 ? m_Settings.warmStartIterations : m_Settings.iterations));
-    const auto flow = m_Estimator.Estimate(ImageToTensor(pair.fixed), ImageToTensor(pair.moving), start);
-    auto field = FlowToDisplacementField(flow, pair.fixed);
-    // As itk::URAFTImageRegistrationFilter does (the benchmark's pairs share one grid).
-    return m_Settings.variationalRefinement ? RefineDisplacementField(pair.fixed, pair.moving, field) : field;
+    auto flow = m_Estimator.Estimate(ImageToTensor(pair.fixed), ImageToTensor(pair.moving), start);
+    if (m_Settings.variationalRefinement)
+    {
+      flow = RefineFlow(pair.fixed, pair.moving, flow); // as itk::URAFTImageRegistrationFilter (one grid here)
+    }
+    return FlowToDisplacementField(flow, pair.fixed);
   }
 
   bool WarmStarts() const override { return true; }

@@ -24,7 +24,7 @@ namespace itk
  * grid (linear, zero outside). Any image of at least 16 x 16 pixels is accepted. An initial displacement field
  * (for example the previous frame's in a sequence) warm-starts the network's refinement. The network's field, which it
  * estimates at 1/8 resolution, is then refined at full resolution by variational optical flow
- * (uraft::RefineDisplacementField; on by default, SetVariationalRefinement).
+ * (uraft::RefineFlow; on by default, SetVariationalRefinement).
  *
  * The network is given either as a model file (SetModelFileName; by default the model shipped with the project)
  * or as a shared uraft::FlowEstimator (SetFlowEstimator), which lets many filters of a sequence share one loaded

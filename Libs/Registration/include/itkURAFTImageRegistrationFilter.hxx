@@ -192,12 +192,11 @@ URAFTImageRegistrationFilter<TFixedImage, TMovingImage, TDisplacementField>::Gen
   m_IterationsRun = static_cast<unsigned int>(estimator->LastIterations());
   this->UpdateProgress(0.8f);
 
-  auto field = uraft::FlowToDisplacementField(flow, fixed);
   if (m_VariationalRefinement)
   {
     try
     {
-      field = uraft::RefineDisplacementField(fixed, moving, field, m_VariationalRefinementParameters);
+      flow = uraft::RefineFlow(fixed, moving, flow, m_VariationalRefinementParameters);
     }
     catch (const std::exception & error)
     {
@@ -205,6 +204,8 @@ URAFTImageRegistrationFilter<TFixedImage, TMovingImage, TDisplacementField>::Gen
     }
   }
   this->UpdateProgress(0.95f);
+
+  auto field = uraft::FlowToDisplacementField(flow, fixed);
   DisplacementFieldType * output = this->GetOutput();
   output->SetBufferedRegion(output->GetRequestedRegion());
   output->Allocate();

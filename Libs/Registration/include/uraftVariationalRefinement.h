@@ -3,6 +3,8 @@
 
 #include "uraftImageTypes.h"
 
+#include <torch/torch.h>
+
 namespace uraft
 {
 
@@ -37,6 +39,11 @@ struct VariationalRefinementParameters
 DisplacementFieldType::Pointer RefineDisplacementField(const ImageType * fixed, const ImageType * moving,
                                                        const DisplacementFieldType * field,
                                                        const VariationalRefinementParameters & parameters = {});
+
+/** The same for a flow in pixel units of `fixed`'s grid: (2, H, W), x then y (uraft::DisplacementFieldToFlow's
+ *  form, the network's output), so that a caller holding the network's flow converts to mm once. */
+torch::Tensor RefineFlow(const ImageType * fixed, const ImageType * moving, const torch::Tensor & flow,
+                         const VariationalRefinementParameters & parameters = {});
 
 } // namespace uraft
 

@@ -1,5 +1,6 @@
 #include "uraftVariationalRefinement.h"
 
+#include "uraftImagePreprocessing.h"
 #include "uraftTensorImageBridge.h"
 
 #include <opencv2/imgproc.hpp>
@@ -15,7 +16,8 @@ namespace uraft
 namespace
 {
 
-/** The image's pixels, smoothed and mapped to 8 bits by its 1st and 99th percentiles. */
+/** The image's pixels, smoothed and mapped to 8 bits by its 1st and 99th percentiles (NormalizeIntensity's
+ *  [-1, 1], saturated beyond). */
 cv::Mat
 ToNormalizedGray8(const ImageType * image, double smoothingSigma)
 {
@@ -31,17 +33,11 @@ ToNormalizedGray8(const ImageType * image, double smoothingSigma)
   {
     smoothed = pixels;
   }
-  std::vector<float> values(smoothed.begin<float>(), smoothed.end<float>());
-  const auto percentile = [&values](double fraction) {
-    auto nth = values.begin() + static_cast<std::ptrdiff_t>(fraction * static_cast<double>(values.size() - 1));
-    std::nth_element(values.begin(), nth, values.end());
-    return static_cast<double>(*nth);
-  };
-  const double low = percentile(0.01);
-  const double high = percentile(0.99);
-  const double scale = high > low ? 255.0 / (high - low) : 0.0;
+  const auto normalized =
+    NormalizeIntensity(torch::from_blob(smoothed.ptr<float>(), { 1, 1, smoothed.rows, smoothed.cols })).contiguous();
+  const cv::Mat unit(smoothed.rows, smoothed.cols, CV_32FC1, normalized.data_ptr<float>());
   cv::Mat gray;
-  smoothed.convertTo(gray, CV_8UC1, scale, -low * scale); // saturates
+  unit.convertTo(gray, CV_8UC1, 127.5, 127.5); // saturates
   return gray;
 }
 
@@ -61,22 +57,24 @@ Pyramid(const cv::Mat & image, int levels)
 
 } // namespace
 
-DisplacementFieldType::Pointer
-RefineDisplacementField(const ImageType * fixed, const ImageType * moving, const DisplacementFieldType * field,
-                        const VariationalRefinementParameters & parameters)
+torch::Tensor
+RefineFlow(const ImageType * fixed, const ImageType * moving, const torch::Tensor & flow,
+           const VariationalRefinementParameters & parameters)
 {
   const auto size = fixed->GetBufferedRegion().GetSize();
-  if (moving->GetBufferedRegion().GetSize() != size || field->GetBufferedRegion().GetSize() != size)
+  const int height = static_cast<int>(size[1]);
+  const int width = static_cast<int>(size[0]);
+  if (moving->GetBufferedRegion().GetSize() != size || flow.dim() != 3 || flow.size(0) != 2 ||
+      flow.size(1) != height || flow.size(2) != width)
   {
     throw std::invalid_argument("variational refinement: the fixed image, moving image and field differ in size");
   }
-  auto flow = DisplacementFieldToFlow(field).contiguous(); // (2, H, W), pixels
+  // A copy: the refinement writes into it.
+  auto refined = flow.to(torch::kCPU, torch::kFloat).clone(torch::MemoryFormat::Contiguous);
   if (parameters.fixedPointIterations > 0)
   {
-    const int height = static_cast<int>(size[1]);
-    const int width = static_cast<int>(size[0]);
-    cv::Mat flowX(height, width, CV_32FC1, flow[0].data_ptr<float>());
-    cv::Mat flowY(height, width, CV_32FC1, flow[1].data_ptr<float>());
+    cv::Mat flowX(height, width, CV_32FC1, refined[0].data_ptr<float>());
+    cv::Mat flowY(height, width, CV_32FC1, refined[1].data_ptr<float>());
     auto refinement = cv::VariationalRefinement::create();
     refinement->setFixedPointIterations(parameters.fixedPointIterations);
     refinement->setSorIterations(parameters.sorIterations);
@@ -107,7 +105,14 @@ RefineDisplacementField(const ImageType * fixed, const ImageType * moving, const
       flowY += correctionY / scale;
     }
   }
-  return FlowToDisplacementField(flow, field);
+  return refined;
+}
+
+DisplacementFieldType::Pointer
+RefineDisplacementField(const ImageType * fixed, const ImageType * moving, const DisplacementFieldType * field,
+                        const VariationalRefinementParameters & parameters)
+{
+  return FlowToDisplacementField(RefineFlow(fixed, moving, DisplacementFieldToFlow(field), parameters), field);
 }
 
 } // namespace uraft
