@@ -4,6 +4,9 @@
 # URAFTRegistration (the executable).
 add_library(URAFTRegistrationLib STATIC
   src/uraftDemonsRegistration.cxx
+  src/uraftDenseInverseSearchRefinement.cxx
+  src/uraftFieldRefinement.cxx
+  src/uraftRefinementImages.cxx
   src/uraftTensorImageBridge.cxx
   src/uraftVariationalRefinement.cxx)
 target_include_directories(URAFTRegistrationLib PUBLIC
@@ -16,7 +19,7 @@ if(BUILD_TESTING)
   set(URAFTRegistrationTests_SOURCES
     test/uraftDemonsRegistrationTest.cxx
     test/itkURAFTImageRegistrationFilterTest.cxx
-    test/uraftVariationalRefinementTest.cxx)
+    test/uraftFieldRefinementTest.cxx)
   uraft_add_gtest(URAFTRegistrationTests
     SOURCES ${URAFTRegistrationTests_SOURCES}
     LIBRARIES URAFTRegistrationLib URAFTMetrics)

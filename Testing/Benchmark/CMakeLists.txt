@@ -1,5 +1,5 @@
 # URAFTBenchmark: accuracy, speed and memory of U-RAFT and the classical baselines on data with exact ground truth.
-# URAFTMicroBenchmarks: Google Benchmark timings of the network's parts and of the variational refinement (when
+# URAFTMicroBenchmarks: Google Benchmark timings of the network's parts and of the refinements of its field (when
 # Google Benchmark is installed).
 find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc imgcodecs video)
 

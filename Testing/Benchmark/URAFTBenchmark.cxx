@@ -11,7 +11,7 @@
 #include "uraftFlowEstimator.h"
 #include "uraftModelFile.h"
 #include "uraftRegistrationMetrics.h"
-#include "uraftVariationalRefinement.h"
+#include "uraftFieldRefinement.h"
 
 #include "itkMultiThreaderBase.h"
 
@@ -311,7 +311,7 @@ RunBenchmark(cli::Arguments & a)
   settings.fullModel = a.HasValue("fullModel") ? a.GetString("fullModel") : std::string();
   settings.iterations = static_cast<unsigned>(a.GetInt("iterations"));
   settings.precision = ParseInferencePrecision(a.GetString("precision"));
-  settings.variationalRefinement = !a.GetBool("skipVariationalRefinement");
+  settings.fieldRefinement = ParseFieldRefinement(a.GetString("fieldRefinement"));
   settings.device = a.GetString("device"); // checked where the networks load, in the (forked) runs
   settings.threads = threads;
   settings.scratchDirectory = output;
@@ -356,11 +356,9 @@ RunBenchmark(cli::Arguments & a)
                              (isolate ? "its own child process" : "this process"));
   context.settings.push_back(std::string("warm start in sequences: ") + (warmStart ? "on" : "off"));
   context.settings.push_back("U-RAFT device: " + settings.device);
-  context.settings.push_back(std::string("U-RAFT variational refinement: ") +
-                             (settings.variationalRefinement
-                                ? "on (OpenCV VariationalRefinement, " +
-                                    std::to_string(VariationalRefinementParameters{}.pyramidLevels) + " levels)"
-                                : std::string("off")));
+  FieldRefinementParameters refinement;
+  refinement.method = settings.fieldRefinement;
+  context.settings.push_back("U-RAFT refinement of the network's fields: " + Describe(refinement));
   context.settings.push_back("U-RAFT precision: " + a.GetString("precision") +
                              (settings.precision == InferencePrecision::Auto
                                 ? std::string(CPUHasNativeBFloat16() ? " (bfloat16: " : " (float32: no ") +

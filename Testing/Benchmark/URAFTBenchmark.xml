@@ -79,13 +79,16 @@
       <longflag>warmStart</longflag>
       <default>true</default>
     </boolean>
-    <boolean>
-      <name>skipVariationalRefinement</name>
-      <label>Skip the variational refinement</label>
-      <description><![CDATA[Measure U-RAFT's network alone: without the full-resolution variational refinement of its fields that the filter and the pipeline apply by default.]]></description>
-      <longflag>skipVariationalRefinement</longflag>
-      <default>false</default>
-    </boolean>
+    <string-enumeration>
+      <name>fieldRefinement</name>
+      <label>Field refinement</label>
+      <description><![CDATA[How U-RAFT's fields are refined at full resolution, as the filter and the pipeline do: dis (the default, dense inverse search started from the network's field), variational or none (the network alone).]]></description>
+      <longflag>fieldRefinement</longflag>
+      <default>dis</default>
+      <element>dis</element>
+      <element>variational</element>
+      <element>none</element>
+    </string-enumeration>
     <integer>
       <name>threads</name>
       <label>Threads</label>

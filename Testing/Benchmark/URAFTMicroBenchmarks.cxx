@@ -1,6 +1,6 @@
 // Timings of U-RAFT's parts with Google Benchmark, on 2 threads: encoder, correlation (all-pairs build and lookup
 // against the on-demand lookup), one update step, and a whole frame of a sequence (reference encoded once, warm
-// start from the previous flow) in float32 and in bfloat16; and the variational refinement of the filter's field.
+// start from the previous flow) in float32 and in bfloat16; and the refinements of the filter's field.
 //   URAFTMicroBenchmarks [--benchmark_filter=...]   (untrained weights: timings do not depend on them)
 
 #include "uraftCorrelationPyramid.h"
@@ -9,7 +9,7 @@
 #include "uraftRAFT.h"
 #include "uraftTensorImageBridge.h"
 #include "uraftUpdateBlock.h"
-#include "uraftVariationalRefinement.h"
+#include "uraftFieldRefinement.h"
 
 #include <benchmark/benchmark.h>
 
@@ -188,10 +188,11 @@ WholeFrameCold(benchmark::State & state)
   state.counters["frames/s"] = benchmark::Counter(static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
 }
 
-/** uraft::RefineFlow (as the filter calls it) on a range(0)-pixel square pair shifted by (2, 1) pixels, from zero motion, over
- *  range(1) pyramid levels. */
+/** uraft::RefineFlow (as the filter calls it) on a range(0)-pixel square pair shifted by (2, 1) pixels, from zero
+ *  motion: range(1) is the uraft::FieldRefinement, range(2) the finest scale of dense inverse search or the pyramid
+ *  levels of the variational refinement. */
 void
-VariationalRefinement(benchmark::State & state)
+Refinement(benchmark::State & state)
 {
   Setup();
   const auto size = state.range(0);
@@ -203,13 +204,15 @@ VariationalRefinement(benchmark::State & state)
   const auto fixed = TensorToImage(texture, grid);
   const auto moving = TensorToImage(torch::roll(texture, { 1, 2 }, { 0, 1 }), grid);
   const auto start = torch::zeros({ 2, size, size });
-  VariationalRefinementParameters parameters;
-  parameters.pyramidLevels = static_cast<int>(state.range(1));
+  FieldRefinementParameters parameters;
+  parameters.method = static_cast<FieldRefinement>(state.range(1));
+  parameters.denseInverseSearch.finestScale = static_cast<int>(state.range(2));
+  parameters.variational.pyramidLevels = static_cast<int>(state.range(2));
   for (auto _ : state)
   {
     benchmark::DoNotOptimize(RefineFlow(fixed, moving, start, parameters));
   }
-  state.SetLabel(std::to_string(parameters.pyramidLevels) + " levels");
+  state.SetLabel(Describe(parameters));
 }
 
 } // namespace
@@ -231,6 +234,14 @@ BENCHMARK(WholeFrame)
   ->Unit(benchmark::kMillisecond)
   ->UseRealTime();
 BENCHMARK(WholeFrameCold)->Arg(256)->Unit(benchmark::kMillisecond)->UseRealTime();
-BENCHMARK(VariationalRefinement)->Args({ 256, 1 })->Args({ 256, 3 })->Unit(benchmark::kMillisecond)->UseRealTime();
+constexpr auto DenseInverseSearch = static_cast<int64_t>(FieldRefinement::DenseInverseSearch);
+constexpr auto Variational = static_cast<int64_t>(FieldRefinement::Variational);
+BENCHMARK(Refinement)
+  ->Args({ 256, DenseInverseSearch, 1 })
+  ->Args({ 256, DenseInverseSearch, 0 })
+  ->Args({ 256, Variational, 1 })
+  ->Args({ 256, Variational, 3 })
+  ->Unit(benchmark::kMillisecond)
+  ->UseRealTime();
 
 BENCHMARK_MAIN();

@@ -5,7 +5,7 @@
 #include "uraftImageIO.h"
 #include "uraftModelFile.h"
 #include "uraftTensorImageBridge.h"
-#include "uraftVariationalRefinement.h"
+#include "uraftFieldRefinement.h"
 
 #include <opencv2/core.hpp>
 #include <opencv2/video/tracking.hpp>
@@ -108,10 +108,9 @@ public:
     m_Estimator.SetIterations(
       static_cast<int>(initial && m_Settings.iterations == 0 ? m_Settings.warmStartIterations : m_Settings.iterations));
     auto flow = m_Estimator.Estimate(ImageToTensor(pair.fixed), ImageToTensor(pair.moving), start);
-    if (m_Settings.variationalRefinement)
-    {
-      flow = RefineFlow(pair.fixed, pair.moving, flow); // as itk::URAFTImageRegistrationFilter (one grid here)
-    }
+    FieldRefinementParameters refinement; // as itk::URAFTImageRegistrationFilter (one grid here)
+    refinement.method = m_Settings.fieldRefinement;
+    flow = RefineFlow(pair.fixed, pair.moving, flow, refinement);
     return FlowToDisplacementField(flow, pair.fixed);
   }
 

@@ -2,6 +2,7 @@
 #define uraftMotionCompensation_h
 
 #include "uraftDemonsRegistration.h"
+#include "uraftFieldRefinement.h"
 #include "uraftImageTypes.h"
 #include "uraftInferencePrecision.h"
 #include "uraftMetricRegion.h"
@@ -55,9 +56,9 @@ struct CompensationParameters
   /** uraft: subtract the network's estimate for the reference registered to itself from every frame's
    *  (itk::URAFTImageRegistrationFilter::SetZeroMotionCalibration). */
   bool zeroMotionCalibration = true;
-  /** uraft: refine each network field at full resolution by variational optical flow
-   *  (itk::URAFTImageRegistrationFilter::SetVariationalRefinement). */
-  bool variationalRefinement = true;
+  /** uraft: how each network field is refined at full resolution
+   *  (itk::URAFTImageRegistrationFilter::SetFieldRefinement). */
+  FieldRefinement fieldRefinement = FieldRefinement::DenseInverseSearch;
   /** uraft: arithmetic of the network (itk::URAFTImageRegistrationFilter::SetPrecision). */
   InferencePrecision precision = InferencePrecision::Auto;
   /** uraft: LibTorch threads (0: all cores). The demons use ITK's global default number of threads. */

@@ -5,7 +5,7 @@
 #include "itkVector.h"
 
 #include "uraftFlowEstimator.h"
-#include "uraftVariationalRefinement.h"
+#include "uraftFieldRefinement.h"
 
 #include <memory>
 #include <string>
@@ -23,8 +23,8 @@ namespace itk
  * Spacing, origin and direction are honoured: a moving image on another grid is first resampled onto the fixed
  * grid (linear, zero outside). Any image of at least 16 x 16 pixels is accepted. An initial displacement field
  * (for example the previous frame's in a sequence) warm-starts the network's refinement. The network's field, which it
- * estimates at 1/8 resolution, is then refined at full resolution by variational optical flow
- * (uraft::RefineFlow; on by default, SetVariationalRefinement).
+ * estimates at 1/8 resolution, is then refined at full resolution (SetFieldRefinement): by default by dense inverse
+ * search started from it (uraft::FieldRefinement).
  *
  * The network is given either as a model file (SetModelFileName; by default the model shipped with the project)
  * or as a shared uraft::FlowEstimator (SetFlowEstimator), which lets many filters of a sequence share one loaded
@@ -81,20 +81,24 @@ public:
    *  native bfloat16 and in float32 elsewhere. */
   itkSetEnumMacro(Precision, uraft::InferencePrecision);
   itkGetEnumMacro(Precision, uraft::InferencePrecision);
-  /** Refine the network's field by variational optical flow at full resolution (on by default). */
-  itkSetMacro(VariationalRefinement, bool);
-  itkGetConstMacro(VariationalRefinement, bool);
-  itkBooleanMacro(VariationalRefinement);
-  /** Settings of that refinement (uraft::VariationalRefinementParameters' defaults unless set). */
-  void SetVariationalRefinementParameters(const uraft::VariationalRefinementParameters & parameters)
+  /** How the network's field is refined at full resolution: DenseInverseSearch (the default), Variational or
+   *  None (the network's own field). */
+  void SetFieldRefinement(uraft::FieldRefinement refinement)
   {
-    m_VariationalRefinementParameters = parameters;
+    if (m_FieldRefinementParameters.method != refinement)
+    {
+      m_FieldRefinementParameters.method = refinement;
+      this->Modified();
+    }
+  }
+  uraft::FieldRefinement GetFieldRefinement() const { return m_FieldRefinementParameters.method; }
+  /** The refinement and the settings of each kind (uraft::FieldRefinementParameters' defaults unless set). */
+  void SetFieldRefinementParameters(const uraft::FieldRefinementParameters & parameters)
+  {
+    m_FieldRefinementParameters = parameters;
     this->Modified();
   }
-  const uraft::VariationalRefinementParameters & GetVariationalRefinementParameters() const
-  {
-    return m_VariationalRefinementParameters;
-  }
+  const uraft::FieldRefinementParameters & GetFieldRefinementParameters() const { return m_FieldRefinementParameters; }
   /** LibTorch intra-op threads; 0 uses every hardware thread. */
   itkSetMacro(NumberOfThreads, int);
   itkGetConstMacro(NumberOfThreads, int);
@@ -132,8 +136,7 @@ private:
   double m_ConvergenceTolerance{ 0.0 };
   bool m_ZeroMotionCalibration{ true };
   uraft::InferencePrecision m_Precision{ uraft::InferencePrecision::Auto };
-  bool m_VariationalRefinement{ true };
-  uraft::VariationalRefinementParameters m_VariationalRefinementParameters;
+  uraft::FieldRefinementParameters m_FieldRefinementParameters;
   int m_NumberOfThreads{ 0 };
   std::string m_Device{ "cpu" };
   double m_MemoryBudget{ 4.0e9 };

@@ -192,15 +192,15 @@ URAFTImageRegistrationFilter<TFixedImage, TMovingImage, TDisplacementField>::Gen
   m_IterationsRun = static_cast<unsigned int>(estimator->LastIterations());
   this->UpdateProgress(0.8f);
 
-  if (m_VariationalRefinement)
+  if (m_FieldRefinementParameters.method != uraft::FieldRefinement::None)
   {
     try
     {
-      flow = uraft::RefineFlow(fixed, moving, flow, m_VariationalRefinementParameters);
+      flow = uraft::RefineFlow(fixed, moving, flow, m_FieldRefinementParameters);
     }
     catch (const std::exception & error)
     {
-      itkExceptionMacro(<< "variational refinement failed: " << error.what());
+      itkExceptionMacro(<< "refinement of the network's field failed: " << error.what());
     }
   }
   this->UpdateProgress(0.95f);
@@ -223,10 +223,7 @@ URAFTImageRegistrationFilter<TFixedImage, TMovingImage, TDisplacementField>::Pri
   os << indent << "ConvergenceTolerance: " << m_ConvergenceTolerance << std::endl;
   os << indent << "ZeroMotionCalibration: " << (m_ZeroMotionCalibration ? "On" : "Off") << std::endl;
   os << indent << "Precision: " << uraft::ToString(m_Precision) << std::endl;
-  const auto & refinement = m_VariationalRefinementParameters;
-  os << indent << "VariationalRefinement: " << (m_VariationalRefinement ? "On" : "Off") << " ("
-     << refinement.pyramidLevels << " levels, " << refinement.fixedPointIterations << " x "
-     << refinement.sorIterations << " iterations, smoothness " << refinement.smoothnessWeight << ")" << std::endl;
+  os << indent << "FieldRefinement: " << uraft::Describe(m_FieldRefinementParameters) << std::endl;
   os << indent << "NumberOfThreads: " << m_NumberOfThreads << std::endl;
   os << indent << "Device: " << m_Device << std::endl;
   os << indent << "MemoryBudget: " << m_MemoryBudget << std::endl;

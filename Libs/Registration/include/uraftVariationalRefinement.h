@@ -8,7 +8,7 @@
 namespace uraft
 {
 
-/** Settings of RefineDisplacementField. Lengths are in pixels of the fixed grid. */
+/** Settings of the variational refinement. Lengths are in pixels of the fixed grid. */
 struct VariationalRefinementParameters
 {
   /** Outer (fixed-point) iterations of the minimisation; 0 turns the refinement off. */
@@ -28,22 +28,17 @@ struct VariationalRefinementParameters
   int pyramidLevels = 3;
 };
 
-/** Refines a displacement field at the images' full resolution by variational optical flow
- *  (cv::VariationalRefinement: intensity and gradient constancy with a smoothness term, Brox et al. 2004),
- *  starting from `field`. The network estimates its flow at 1/8 resolution and upsamples it; this recovers the
- *  sub-pixel detail a full-resolution data term sees.
+/** Refines a flow at the images' full resolution by variational optical flow (cv::VariationalRefinement:
+ *  intensity and gradient constancy with a smoothness term, Brox et al. 2004), coarse to fine over
+ *  `pyramidLevels` levels, each adding the correction it finds to the flow: the network estimates its flow at
+ *  1/8 resolution and upsamples it; this recovers the sub-pixel detail a full-resolution data term sees.
  *
- *  `field` lies on `fixed`'s grid in mm with fixed(x) ~ moving(x + u(x)); `moving` must lie on the same grid
- *  (resample it first). Each image's intensities are mapped to 8 bits by its own 1st and 99th percentiles, so a
- *  gain change between the two does not bias the intensity term. Returns a new field on the same grid. */
-DisplacementFieldType::Pointer RefineDisplacementField(const ImageType * fixed, const ImageType * moving,
-                                                       const DisplacementFieldType * field,
-                                                       const VariationalRefinementParameters & parameters = {});
-
-/** The same for a flow in pixel units of `fixed`'s grid: (2, H, W), x then y (uraft::DisplacementFieldToFlow's
- *  form, the network's output), so that a caller holding the network's flow converts to mm once. */
+ *  `flow` is in pixels of `fixed`'s grid, (2, H, W), x then y, with fixed(x) ~ moving(x + flow(x)) (the network's
+ *  output); `moving` must lie on the same grid (resample it first). Each image's intensities are mapped to 8 bits
+ *  by its own 1st and 99th percentiles, so a gain change between the two does not bias the intensity term.
+ *  Returns a new flow. */
 torch::Tensor RefineFlow(const ImageType * fixed, const ImageType * moving, const torch::Tensor & flow,
-                         const VariationalRefinementParameters & parameters = {});
+                         const VariationalRefinementParameters & parameters);
 
 } // namespace uraft
 

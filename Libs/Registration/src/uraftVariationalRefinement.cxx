@@ -1,45 +1,18 @@
 #include "uraftVariationalRefinement.h"
 
-#include "uraftImagePreprocessing.h"
-#include "uraftTensorImageBridge.h"
+#include "uraftRefinementImages.h"
 
 #include <opencv2/imgproc.hpp>
 #include <opencv2/video/tracking.hpp>
 
 #include <algorithm>
 #include <cmath>
-#include <stdexcept>
 #include <vector>
 
 namespace uraft
 {
 namespace
 {
-
-/** The image's pixels, smoothed and mapped to 8 bits by its 1st and 99th percentiles (NormalizeIntensity's
- *  [-1, 1], saturated beyond). */
-cv::Mat
-ToNormalizedGray8(const ImageType * image, double smoothingSigma)
-{
-  const auto size = image->GetBufferedRegion().GetSize();
-  const cv::Mat pixels(static_cast<int>(size[1]), static_cast<int>(size[0]), CV_32FC1,
-                       const_cast<float *>(image->GetBufferPointer()));
-  cv::Mat smoothed; // never the image's own buffer, which it wraps
-  if (smoothingSigma > 0.0)
-  {
-    cv::GaussianBlur(pixels, smoothed, cv::Size(), smoothingSigma, smoothingSigma, cv::BORDER_REPLICATE);
-  }
-  else
-  {
-    smoothed = pixels;
-  }
-  const auto normalized =
-    NormalizeIntensity(torch::from_blob(smoothed.ptr<float>(), { 1, 1, smoothed.rows, smoothed.cols })).contiguous();
-  const cv::Mat unit(smoothed.rows, smoothed.cols, CV_32FC1, normalized.data_ptr<float>());
-  cv::Mat gray;
-  unit.convertTo(gray, CV_8UC1, 127.5, 127.5); // saturates
-  return gray;
-}
 
 /** A Gaussian pyramid, finest level first, of up to `levels` levels of at least 16 pixels a side. */
 std::vector<cv::Mat>
@@ -61,16 +34,10 @@ torch::Tensor
 RefineFlow(const ImageType * fixed, const ImageType * moving, const torch::Tensor & flow,
            const VariationalRefinementParameters & parameters)
 {
-  const auto size = fixed->GetBufferedRegion().GetSize();
-  const int height = static_cast<int>(size[1]);
-  const int width = static_cast<int>(size[0]);
-  if (moving->GetBufferedRegion().GetSize() != size || flow.dim() != 3 || flow.size(0) != 2 ||
-      flow.size(1) != height || flow.size(2) != width)
-  {
-    throw std::invalid_argument("variational refinement: the fixed image, moving image and field differ in size");
-  }
-  // A copy: the refinement writes into it.
-  auto refined = flow.to(torch::kCPU, torch::kFloat).clone(torch::MemoryFormat::Contiguous);
+  RequireOneSize(fixed, moving, flow, "variational refinement");
+  const int height = static_cast<int>(flow.size(1));
+  const int width = static_cast<int>(flow.size(2));
+  auto refined = WritableFlowCopy(flow);
   if (parameters.fixedPointIterations > 0)
   {
     cv::Mat flowX(height, width, CV_32FC1, refined[0].data_ptr<float>());
@@ -106,13 +73,6 @@ RefineFlow(const ImageType * fixed, const ImageType * moving, const torch::Tenso
     }
   }
   return refined;
-}
-
-DisplacementFieldType::Pointer
-RefineDisplacementField(const ImageType * fixed, const ImageType * moving, const DisplacementFieldType * field,
-                        const VariationalRefinementParameters & parameters)
-{
-  return FlowToDisplacementField(RefineFlow(fixed, moving, DisplacementFieldToFlow(field), parameters), field);
 }
 
 } // namespace uraft

@@ -88,7 +88,7 @@ TEST(URAFTImageRegistrationFilter, PrecisionReachesTheNetwork)
     filter->SetFixedImage(fixed);
     filter->SetMovingImage(moving);
     filter->SetModelFileName(UntrainedModelFile().string());
-    filter->VariationalRefinementOff(); // the network's own output
+    filter->SetFieldRefinement(FieldRefinement::None); // the network's own output
     EXPECT_EQ(filter->GetPrecision(), InferencePrecision::Auto);
     filter->SetPrecision(precision);
     filter->Update();
@@ -104,7 +104,7 @@ TEST(URAFTImageRegistrationFilter, PrecisionReachesTheNetwork)
   EXPECT_LT((single - reduced).abs().mean().item<double>(), 0.02);
 }
 
-TEST(URAFTImageRegistrationFilter, RefinesTheNetworksFieldVariationallyByDefault)
+TEST(URAFTImageRegistrationFilter, RefinesTheNetworksFieldByDenseInverseSearchByDefault)
 {
   synthetic::Grid grid;
   grid.degrees = 20.0;
@@ -115,24 +115,26 @@ TEST(URAFTImageRegistrationFilter, RefinesTheNetworksFieldVariationallyByDefault
   const auto truth = synthetic::MakeBumpField(moving, c, amplitude, 12.0);
   const auto fixed = synthetic::Warp(moving, truth);
   const MetricRegion interior{ nullptr, 8 };
-  auto run = [&](bool refine) {
+  auto run = [&](FieldRefinement refinement) {
     auto filter = FilterType::New();
     filter->SetFixedImage(fixed);
     filter->SetMovingImage(moving);
     filter->SetModelFileName(UntrainedModelFile().string());
-    EXPECT_TRUE(filter->GetVariationalRefinement());
-    filter->SetVariationalRefinement(refine);
+    EXPECT_EQ(filter->GetFieldRefinement(), FieldRefinement::DenseInverseSearch);
+    filter->SetFieldRefinement(refinement);
     filter->Update();
     std::ostringstream description;
     filter->Print(description);
-    EXPECT_NE(description.str().find(std::string("VariationalRefinement: ") + (refine ? "On" : "Off")),
-              std::string::npos);
+    EXPECT_NE(description.str().find("FieldRefinement: " + ToString(refinement)), std::string::npos);
     return MeanEndPointError(filter->GetOutput(), truth, interior);
   };
-  // The untrained network finds nothing; the refinement finds the bump from there.
-  const double network = run(false);
-  const double refined = run(true);
-  EXPECT_LT(refined, 0.3 * network) << network << " -> " << refined << " mm";
+  // The untrained network finds nothing; each refinement finds the bump from there.
+  const double network = run(FieldRefinement::None);
+  for (const auto refinement : { FieldRefinement::DenseInverseSearch, FieldRefinement::Variational })
+  {
+    const double refined = run(refinement);
+    EXPECT_LT(refined, 0.3 * network) << refinement << ": " << network << " -> " << refined << " mm";
+  }
 }
 
 TEST(URAFTImageRegistrationFilter, ConvertsPixelsToMillimetresWithDirection)

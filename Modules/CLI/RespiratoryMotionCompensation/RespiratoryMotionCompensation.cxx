@@ -106,7 +106,7 @@ CompensationParameters Parameters(const cli::Arguments & a)
   p.computeFrequencyMap = a.HasValue("outputReport"); // only the report shows it
   p.warmStart = !a.GetBool("coldStart");
   p.zeroMotionCalibration = !a.GetBool("skipZeroMotionCalibration");
-  p.variationalRefinement = !a.GetBool("skipVariationalRefinement");
+  p.fieldRefinement = ParseFieldRefinement(a.GetString("fieldRefinement"));
   p.precision = ParseInferencePrecision(a.GetString("precision"));
   if (a.HasValue("trackPoint"))
   {

@@ -152,13 +152,16 @@
       <longflag>skipZeroMotionCalibration</longflag>
       <default>false</default>
     </boolean>
-    <boolean>
-      <name>skipVariationalRefinement</name>
-      <label>Skip the variational refinement</label>
-      <description><![CDATA[uraft: keep the network's field as it is. By default the field, which the network estimates at 1/8 resolution, is refined at full resolution by variational optical flow (intensity and gradient constancy with a smoothness term, OpenCV's VariationalRefinement, coarse to fine over three levels); on the benchmark this lowers the error from 1.44 to 1.07 px, for 16-20 ms more per 256 x 256 frame on two cores.]]></description>
-      <longflag>skipVariationalRefinement</longflag>
-      <default>false</default>
-    </boolean>
+    <string-enumeration>
+      <name>fieldRefinement</name>
+      <label>Field refinement</label>
+      <description><![CDATA[uraft: how the network's field, which it estimates at 1/8 resolution, is refined at full resolution. dis (the default): OpenCV's dense inverse search (preset medium) started from it, which tries the network's vector as each patch's candidate at every pyramid level and keeps the one that matches best; variational: OpenCV's variational refinement, coarse to fine over three levels; none: the network's field as it is. Benchmark error: dis 0.85 px, variational 1.07 px, none 1.44 px; either refinement takes about half as long as the network per 256 x 256 frame (Docs/Results.md).]]></description>
+      <longflag>fieldRefinement</longflag>
+      <default>dis</default>
+      <element>dis</element>
+      <element>variational</element>
+      <element>none</element>
+    </string-enumeration>
     <string-enumeration>
       <name>precision</name>
       <label>Precision</label>

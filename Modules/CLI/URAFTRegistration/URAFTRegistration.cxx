@@ -56,7 +56,7 @@ DisplacementFieldType::Pointer RegisterWithURAFT(const cli::Arguments & a, const
   filter->SetModelFileName(a.HasValue("model") ? a.GetString("model") : std::string());
   filter->SetNumberOfIterations(static_cast<unsigned int>(a.GetInt("iterations")));
   filter->SetZeroMotionCalibration(!a.GetBool("skipZeroMotionCalibration"));
-  filter->SetVariationalRefinement(!a.GetBool("skipVariationalRefinement"));
+  filter->SetFieldRefinement(ParseFieldRefinement(a.GetString("fieldRefinement")));
   filter->SetPrecision(ParseInferencePrecision(a.GetString("precision")));
   filter->SetNumberOfThreads(a.GetInt("threads"));
   filter->SetDevice(a.GetString("device"));

@@ -268,9 +268,10 @@ TEST_F(RegistrationCLI, ZeroMotionCalibrationIsOnUnlessSkipped)
     GTEST_SKIP() << "no shipped model in the build tree";
   }
   auto still = [&](bool skip) {
+    // The network's field as it is: dense inverse search would find the still pair still either way.
     std::vector<std::string> args{ "--fixedVolume", In("fixed.mha"), "--movingVolume", In("fixed.mha"),
                                    "--outputDisplacementFieldVolume", In("still.mha"), "--threads", "2",
-                                   "--returnparameterfile", In("still.txt") };
+                                   "--fieldRefinement", "none", "--returnparameterfile", In("still.txt") };
     if (skip)
     {
       args.push_back("--skipZeroMotionCalibration");

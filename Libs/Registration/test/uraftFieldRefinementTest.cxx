@@ -1,7 +1,7 @@
-// Full-resolution variational refinement of a displacement field: accuracy from a coarse start, the physical
-// convention on a rotated anisotropic grid, and errors.
+// Full-resolution refinements of a displacement field (dense inverse search and variational): accuracy from a
+// coarse start, the physical convention on a rotated anisotropic grid, a gain change, and errors.
 
-#include "uraftVariationalRefinement.h"
+#include "uraftFieldRefinement.h"
 
 #include "uraftImageIO.h"
 #include "uraftRegistrationMetrics.h"
@@ -66,31 +66,44 @@ BumpPair(const synthetic::Grid & grid)
 
 const MetricRegion Interior{ nullptr, 8 };
 
+/** Each refinement with its default settings. */
+class FieldRefinementTest : public ::testing::TestWithParam<FieldRefinement>
+{
+protected:
+  DisplacementFieldType::Pointer Refine(const ImageType * fixed, const ImageType * moving,
+                                        const DisplacementFieldType * field) const
+  {
+    FieldRefinementParameters parameters;
+    parameters.method = GetParam();
+    return RefineDisplacementField(fixed, moving, field, parameters);
+  }
+};
+
 } // namespace
 
-TEST(VariationalRefinement, RecoversSubPixelDetailACoarseFieldMisses)
+TEST_P(FieldRefinementTest, RecoversSubPixelDetailACoarseFieldMisses)
 {
   const auto pair = BumpPair({});
   // The start misses the bump and carries a constant error of about 0.6 pixels.
   const auto start = UniformField(pair.fixed, 0.15, 0.1);
   const double before = MeanEndPointError(start, pair.truth, Interior);
-  const auto refined = RefineDisplacementField(pair.fixed, pair.moving, start);
+  const auto refined = Refine(pair.fixed, pair.moving, start);
   const double after = MeanEndPointError(refined, pair.truth, Interior);
   EXPECT_TRUE(SameGrid(refined, pair.fixed));
   EXPECT_LT(after, 0.25 * before) << before << " -> " << after << " mm";
 }
 
-TEST(VariationalRefinement, KeepsAGoodFieldAndAStillPairStill)
+TEST_P(FieldRefinementTest, KeepsAGoodFieldAndAStillPairStill)
 {
   const auto pair = BumpPair({});
-  const auto kept = RefineDisplacementField(pair.fixed, pair.moving, pair.truth);
+  const auto kept = Refine(pair.fixed, pair.moving, pair.truth);
   EXPECT_LT(MeanEndPointError(kept, pair.truth, Interior), 0.1 * 0.3); // a tenth of a pixel
 
-  const auto still = RefineDisplacementField(pair.moving, pair.moving, UniformField(pair.moving, 0.0, 0.0));
+  const auto still = Refine(pair.moving, pair.moving, UniformField(pair.moving, 0.0, 0.0));
   EXPECT_LT(MeanDisplacementMagnitude(still, Interior), 0.02 * 0.3);
 }
 
-TEST(VariationalRefinement, WorksInMillimetresOnARotatedAnisotropicGrid)
+TEST_P(FieldRefinementTest, WorksInMillimetresOnARotatedAnisotropicGrid)
 {
   synthetic::Grid grid;
   grid.degrees = 35.0;
@@ -99,11 +112,11 @@ TEST(VariationalRefinement, WorksInMillimetresOnARotatedAnisotropicGrid)
   const auto pair = BumpPair(grid);
   const auto start = UniformField(pair.fixed, 0.0, 0.0);
   const double before = MeanEndPointError(start, pair.truth, Interior);
-  const auto refined = RefineDisplacementField(pair.fixed, pair.moving, start);
+  const auto refined = Refine(pair.fixed, pair.moving, start);
   EXPECT_LT(MeanEndPointError(refined, pair.truth, Interior), 0.3 * before);
 }
 
-TEST(VariationalRefinement, IgnoresAGainChange)
+TEST_P(FieldRefinementTest, IgnoresAGainChange)
 {
   const auto pair = BumpPair({});
   const auto brighter = synthetic::MakeSpeckleImage({}); // pair.moving's pixels, then a gain and an offset
@@ -113,17 +126,17 @@ TEST(VariationalRefinement, IgnoresAGainChange)
   }
   const auto start = UniformField(pair.fixed, 0.15, 0.1);
   const double before = MeanEndPointError(start, pair.truth, Interior);
-  const auto refined = RefineDisplacementField(pair.fixed, brighter, start);
+  const auto refined = Refine(pair.fixed, brighter, start);
   EXPECT_LT(MeanEndPointError(refined, pair.truth, Interior), 0.3 * before);
 }
 
-TEST(VariationalRefinement, LeavesItsInputsUntouched)
+TEST_P(FieldRefinementTest, LeavesItsInputsUntouched)
 {
   const auto pair = BumpPair({});
   const auto fixedCopy = synthetic::Warp(pair.moving, pair.truth); // the same pixels as pair.fixed
   const auto movingCopy = synthetic::MakeSpeckleImage({});
   const auto start = UniformField(pair.fixed, 0.15, 0.1);
-  RefineDisplacementField(pair.fixed, pair.moving, start);
+  Refine(pair.fixed, pair.moving, start);
   const auto count = pair.fixed->GetBufferedRegion().GetNumberOfPixels();
   EXPECT_TRUE(std::equal(pair.fixed->GetBufferPointer(), pair.fixed->GetBufferPointer() + count,
                          fixedCopy->GetBufferPointer()));
@@ -132,17 +145,43 @@ TEST(VariationalRefinement, LeavesItsInputsUntouched)
   EXPECT_LT(MeanEndPointError(start, UniformField(pair.fixed, 0.15, 0.1)), 1e-9);
 }
 
-TEST(VariationalRefinement, NoIterationsReturnTheFieldAndSizesMustAgree)
+TEST_P(FieldRefinementTest, SizesMustAgree)
 {
   const auto pair = BumpPair({});
-  VariationalRefinementParameters none;
-  none.fixedPointIterations = 0;
-  const auto start = Add(pair.truth, UniformField(pair.fixed, 0.1, 0.0));
-  const auto same = RefineDisplacementField(pair.fixed, pair.moving, start, none);
-  EXPECT_LT(MeanEndPointError(same, start), 1e-6);
-
   synthetic::Grid smaller;
   smaller.nx = 64;
   const auto other = synthetic::MakeSpeckleImage(smaller);
-  EXPECT_THROW(RefineDisplacementField(pair.fixed, other, pair.truth), std::invalid_argument);
+  EXPECT_THROW(Refine(pair.fixed, other, pair.truth), std::invalid_argument);
+}
+
+INSTANTIATE_TEST_SUITE_P(EachRefinement, FieldRefinementTest,
+                         ::testing::Values(FieldRefinement::DenseInverseSearch, FieldRefinement::Variational),
+                         [](const auto & info) { return info.param == FieldRefinement::Variational ? "Variational"
+                                                                                                   : "DenseInverseSearch"; });
+
+TEST(FieldRefinement, NoneAndNoIterationsReturnTheField)
+{
+  const auto pair = BumpPair({});
+  const auto start = Add(pair.truth, UniformField(pair.fixed, 0.1, 0.0));
+  FieldRefinementParameters parameters;
+  parameters.method = FieldRefinement::None;
+  EXPECT_LT(MeanEndPointError(RefineDisplacementField(pair.fixed, pair.moving, start, parameters), start), 1e-6);
+  parameters.method = FieldRefinement::Variational;
+  parameters.variational.fixedPointIterations = 0;
+  EXPECT_LT(MeanEndPointError(RefineDisplacementField(pair.fixed, pair.moving, start, parameters), start), 1e-6);
+}
+
+TEST(FieldRefinement, NamesAndSettingsAreChecked)
+{
+  for (const auto refinement : { FieldRefinement::None, FieldRefinement::DenseInverseSearch, FieldRefinement::Variational })
+  {
+    EXPECT_EQ(ParseFieldRefinement(ToString(refinement)), refinement);
+  }
+  EXPECT_THROW(ParseFieldRefinement("demons"), std::invalid_argument);
+
+  const auto pair = BumpPair({});
+  FieldRefinementParameters parameters;
+  parameters.denseInverseSearch.preset = 3;
+  EXPECT_THROW(RefineDisplacementField(pair.fixed, pair.moving, pair.truth, parameters), std::invalid_argument);
+  EXPECT_NE(Describe(parameters).find("dis (preset 3"), std::string::npos) << Describe(parameters);
 }

@@ -1,0 +1,53 @@
+#ifndef uraftFieldRefinement_h
+#define uraftFieldRefinement_h
+
+#include "uraftDenseInverseSearchRefinement.h"
+#include "uraftVariationalRefinement.h"
+
+#include <iosfwd>
+#include <string>
+
+namespace uraft
+{
+
+/** How the network's field, which it estimates at 1/8 resolution, is refined at full resolution.
+ *  DenseInverseSearch (the default) matches patches coarse to fine from the network's field
+ *  (uraftDenseInverseSearchRefinement.h); Variational minimises an intensity, gradient and smoothness energy
+ *  linearised around it (uraftVariationalRefinement.h); None keeps the network's field. Measured in
+ *  Docs/Results.md. */
+enum class FieldRefinement
+{
+  None,
+  DenseInverseSearch,
+  Variational
+};
+
+/** "none", "dis" or "variational"; throws std::invalid_argument otherwise. */
+FieldRefinement ParseFieldRefinement(const std::string & name);
+std::string ToString(FieldRefinement refinement);
+std::ostream & operator<<(std::ostream & os, FieldRefinement refinement);
+
+/** The refinement and the settings of each kind. */
+struct FieldRefinementParameters
+{
+  FieldRefinement method = FieldRefinement::DenseInverseSearch;
+  DenseInverseSearchParameters denseInverseSearch;
+  VariationalRefinementParameters variational;
+};
+
+/** The refinement `parameters.method` of a flow in pixels of `fixed`'s grid ((2, H, W), x then y, the network's
+ *  output); `moving` must lie on the same grid. None returns a copy. */
+torch::Tensor RefineFlow(const ImageType * fixed, const ImageType * moving, const torch::Tensor & flow,
+                         const FieldRefinementParameters & parameters);
+
+/** The same for a field in mm on `fixed`'s grid; returns a new field on that grid. */
+DisplacementFieldType::Pointer RefineDisplacementField(const ImageType * fixed, const ImageType * moving,
+                                                       const DisplacementFieldType * field,
+                                                       const FieldRefinementParameters & parameters);
+
+/** One line describing the refinement and its settings, for PrintSelf and reports. */
+std::string Describe(const FieldRefinementParameters & parameters);
+
+} // namespace uraft
+
+#endif

@@ -1,0 +1,108 @@
+#include "uraftFieldRefinement.h"
+
+#include "uraftRefinementImages.h"
+#include "uraftTensorImageBridge.h"
+
+#include <ostream>
+#include <sstream>
+#include <stdexcept>
+
+namespace uraft
+{
+
+FieldRefinement
+ParseFieldRefinement(const std::string & name)
+{
+  for (const auto refinement : { FieldRefinement::None, FieldRefinement::DenseInverseSearch, FieldRefinement::Variational })
+  {
+    if (name == ToString(refinement))
+    {
+      return refinement;
+    }
+  }
+  throw std::invalid_argument("unknown refinement '" + name + "' (expected dis, variational or none)");
+}
+
+std::string
+ToString(FieldRefinement refinement)
+{
+  switch (refinement)
+  {
+    case FieldRefinement::None:
+      return "none";
+    case FieldRefinement::DenseInverseSearch:
+      return "dis";
+    case FieldRefinement::Variational:
+      return "variational";
+  }
+  return "unknown";
+}
+
+std::ostream &
+operator<<(std::ostream & os, FieldRefinement refinement)
+{
+  return os << ToString(refinement);
+}
+
+torch::Tensor
+RefineFlow(const ImageType * fixed, const ImageType * moving, const torch::Tensor & flow,
+           const FieldRefinementParameters & parameters)
+{
+  switch (parameters.method)
+  {
+    case FieldRefinement::DenseInverseSearch:
+      return RefineFlow(fixed, moving, flow, parameters.denseInverseSearch);
+    case FieldRefinement::Variational:
+      return RefineFlow(fixed, moving, flow, parameters.variational);
+    case FieldRefinement::None:
+      break;
+  }
+  RequireOneSize(fixed, moving, flow, "refinement");
+  return WritableFlowCopy(flow);
+}
+
+DisplacementFieldType::Pointer
+RefineDisplacementField(const ImageType * fixed, const ImageType * moving, const DisplacementFieldType * field,
+                        const FieldRefinementParameters & parameters)
+{
+  return FlowToDisplacementField(RefineFlow(fixed, moving, DisplacementFieldToFlow(field), parameters), field);
+}
+
+std::string
+Describe(const FieldRefinementParameters & parameters)
+{
+  std::ostringstream text;
+  text << parameters.method;
+  if (parameters.method == FieldRefinement::DenseInverseSearch)
+  {
+    const auto & search = parameters.denseInverseSearch;
+    static const char * const presets[] = { "ultrafast", "fast", "medium" };
+    text << " (preset ";
+    if (search.preset >= 0 && search.preset < 3)
+    {
+      text << presets[search.preset];
+    }
+    else
+    {
+      text << search.preset;
+    }
+    text << ", finest scale ";
+    if (search.finestScale < 0)
+    {
+      text << "of the preset)";
+    }
+    else
+    {
+      text << search.finestScale << ")";
+    }
+  }
+  else if (parameters.method == FieldRefinement::Variational)
+  {
+    const auto & variational = parameters.variational;
+    text << " (" << variational.pyramidLevels << " levels, " << variational.fixedPointIterations << " x "
+         << variational.sorIterations << " iterations, smoothness " << variational.smoothnessWeight << ")";
+  }
+  return text.str();
+}
+
+} // namespace uraft
