@@ -4,6 +4,8 @@
 
 #include <opencv2/video/tracking.hpp>
 
+#include <algorithm>
+#include <cmath>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -21,14 +23,24 @@ RefineFlow(const ImageType * fixed, const ImageType * moving, const torch::Tenso
     throw std::invalid_argument("dense inverse search: unknown preset " + std::to_string(parameters.preset) +
                                 " (expected 0, 1 or 2)");
   }
+  const int height = static_cast<int>(flow.size(1));
+  const int width = static_cast<int>(flow.size(2));
+  if (std::min(height, width) < 16)
+  {
+    throw std::invalid_argument("dense inverse search: images need at least 16 x 16 pixels");
+  }
   auto search = cv::DISOpticalFlow::create(parameters.preset);
   if (parameters.finestScale >= 0)
   {
     search->setFinestScale(parameters.finestScale);
   }
+  // DIS picks its coarsest level from the image size (as below, for its 8-pixel patches) and searches no level
+  // at all when that lies under the finest one, as it does for small images: start from the coarsest then.
+  const double patch = search->getPatchSize();
+  const int coarsest = std::min(static_cast<int>(std::log2(std::max(height, width) / (4.0 * patch)) + 0.5),
+                                static_cast<int>(std::log2(std::min(height, width) / patch)));
+  search->setFinestScale(std::min(search->getFinestScale(), coarsest));
 
-  const int height = static_cast<int>(flow.size(1));
-  const int width = static_cast<int>(flow.size(2));
   auto refined = WritableFlowCopy(flow);
   std::vector<cv::Mat> components{ cv::Mat(height, width, CV_32FC1, refined[0].data_ptr<float>()),
                                    cv::Mat(height, width, CV_32FC1, refined[1].data_ptr<float>()) };

@@ -10,6 +10,8 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <utility>
+#include <vector>
 
 namespace
 {
@@ -184,4 +186,26 @@ TEST(FieldRefinement, NamesAndSettingsAreChecked)
   parameters.denseInverseSearch.preset = 3;
   EXPECT_THROW(RefineDisplacementField(pair.fixed, pair.moving, pair.truth, parameters), std::invalid_argument);
   EXPECT_NE(Describe(parameters).find("dis (preset 3"), std::string::npos) << Describe(parameters);
+
+  synthetic::Grid tiny; // below the 16 x 16 that dense inverse search needs
+  tiny.nx = 12;
+  tiny.ny = 40;
+  const auto image = synthetic::MakeSpeckleImage(tiny);
+  EXPECT_THROW(RefineDisplacementField(image, image, UniformField(image, 0.0, 0.0), FieldRefinementParameters{}),
+               std::invalid_argument);
+}
+
+TEST_P(FieldRefinementTest, AcceptsTheFiltersSmallestAndOddSizes)
+{
+  // From the filter's 16 x 16 minimum up, whatever pyramid each size allows; a still pair stays still.
+  for (const auto & size : std::vector<std::pair<unsigned, unsigned>>{ { 16, 16 }, { 16, 45 }, { 45, 17 }, { 17, 300 } })
+  {
+    synthetic::Grid grid;
+    grid.nx = size.first;
+    grid.ny = size.second;
+    const auto image = synthetic::MakeSpeckleImage(grid);
+    const auto refined = Refine(image, image, UniformField(image, 0.0, 0.0));
+    EXPECT_TRUE(SameGrid(refined, image));
+    EXPECT_LT(MeanDisplacementMagnitude(refined), 0.02 * 0.3) << size.first << " x " << size.second;
+  }
 }
