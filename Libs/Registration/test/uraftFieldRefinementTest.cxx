@@ -161,6 +161,21 @@ INSTANTIATE_TEST_SUITE_P(EachRefinement, FieldRefinementTest,
                          [](const auto & info) { return info.param == FieldRefinement::Variational ? "Variational"
                                                                                                    : "DenseInverseSearch"; });
 
+TEST(FieldRefinement, DenseInverseSearchKeepsALargeMotionItStartsFrom)
+{
+  // 24 and -14 pixels, beyond a pyramid of 128-pixel frames: the start (x then y, in mm on a rotated grid) is
+  // what DIS tries at every level, and where it matches it stays.
+  synthetic::Grid grid;
+  grid.degrees = 30.0;
+  const auto moving = synthetic::MakeSpeckleImage(grid);
+  const auto truth = UniformField(moving, 24 * grid.spacing[0], -14 * grid.spacing[1]);
+  const auto fixed = synthetic::Warp(moving, truth);
+  FieldRefinementParameters parameters; // dense inverse search
+  const auto kept = RefineDisplacementField(fixed, moving, truth, parameters);
+  const MetricRegion inside{ nullptr, 30 }; // where x + u(x) lies in the moving image
+  EXPECT_LT(MeanEndPointError(kept, truth, inside), 0.1 * grid.spacing[0]);
+}
+
 TEST(FieldRefinement, NoneAndNoIterationsReturnTheField)
 {
   const auto pair = BumpPair({});
