@@ -109,7 +109,7 @@
     <string-enumeration>
       <name>fieldRefinement</name>
       <label>Field refinement</label>
-      <description><![CDATA[uraft: how the network's field, which it estimates at 1/8 resolution, is refined at full resolution. dis (the default): OpenCV's dense inverse search (preset medium) started from it, which tries the network's vector as each patch's candidate at every pyramid level and keeps the one that matches best; variational: OpenCV's variational refinement, coarse to fine over three levels; none: the network's field as it is. Benchmark error: dis 0.85 px, variational 1.07 px, none 1.44 px; either refinement takes about half as long as the network per 256 x 256 frame (Docs/Results.md).]]></description>
+      <description><![CDATA[uraft: how the network's field, which it estimates at 1/8 resolution, is refined at full resolution. dis (the default): OpenCV's dense inverse search (preset medium) started from it, which tries the network's vector as each patch's candidate at every pyramid level and keeps the one that matches best; variational: OpenCV's variational refinement, coarse to fine over three levels; none: the network's field as it is. Benchmark error: dis 0.85 px, variational 1.07 px, none 1.44 px; per 256 x 256 frame on two cores dis takes about half as long as the network, variational about two thirds (Docs/Results.md).]]></description>
       <longflag>fieldRefinement</longflag>
       <default>dis</default>
       <element>dis</element>
