@@ -311,7 +311,8 @@ RunBenchmark(cli::Arguments & a)
   settings.fullModel = a.HasValue("fullModel") ? a.GetString("fullModel") : std::string();
   settings.iterations = static_cast<unsigned>(a.GetInt("iterations"));
   settings.precision = ParseInferencePrecision(a.GetString("precision"));
-  settings.fieldRefinement = ParseFieldRefinement(a.GetString("fieldRefinement"));
+  settings.fieldRefinement.method = ParseFieldRefinement(a.GetString("fieldRefinement"));
+  settings.fieldRefinement.denseInverseSearch.preset = ParseDenseInverseSearchPreset(a.GetString("disPreset"));
   settings.device = a.GetString("device"); // checked where the networks load, in the (forked) runs
   settings.threads = threads;
   settings.scratchDirectory = output;
@@ -356,9 +357,7 @@ RunBenchmark(cli::Arguments & a)
                              (isolate ? "its own child process" : "this process"));
   context.settings.push_back(std::string("warm start in sequences: ") + (warmStart ? "on" : "off"));
   context.settings.push_back("U-RAFT device: " + settings.device);
-  FieldRefinementParameters refinement;
-  refinement.method = settings.fieldRefinement;
-  context.settings.push_back("U-RAFT refinement of the network's fields: " + Describe(refinement));
+  context.settings.push_back("U-RAFT refinement of the network's fields: " + Describe(settings.fieldRefinement));
   context.settings.push_back("U-RAFT precision: " + a.GetString("precision") +
                              (settings.precision == InferencePrecision::Auto
                                 ? std::string(CPUHasNativeBFloat16() ? " (bfloat16: " : " (float32: no ") +

@@ -89,6 +89,16 @@
       <element>variational</element>
       <element>none</element>
     </string-enumeration>
+    <string-enumeration>
+      <name>disPreset</name>
+      <label>DIS preset</label>
+      <description><![CDATA[OpenCV's preset of the dis refinement of U-RAFT's fields: medium (the default), fast or ultrafast.]]></description>
+      <longflag>disPreset</longflag>
+      <default>medium</default>
+      <element>medium</element>
+      <element>fast</element>
+      <element>ultrafast</element>
+    </string-enumeration>
     <integer>
       <name>threads</name>
       <label>Threads</label>

@@ -108,9 +108,7 @@ public:
     m_Estimator.SetIterations(
       static_cast<int>(initial && m_Settings.iterations == 0 ? m_Settings.warmStartIterations : m_Settings.iterations));
     auto flow = m_Estimator.Estimate(ImageToTensor(pair.fixed), ImageToTensor(pair.moving), start);
-    FieldRefinementParameters refinement; // as itk::URAFTImageRegistrationFilter (one grid here)
-    refinement.method = m_Settings.fieldRefinement;
-    flow = RefineFlow(pair.fixed, pair.moving, flow, refinement);
+    flow = RefineFlow(pair.fixed, pair.moving, flow, m_Settings.fieldRefinement); // as the filter (one grid here)
     return FlowToDisplacementField(flow, pair.fixed);
   }
 

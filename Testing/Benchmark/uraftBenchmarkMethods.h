@@ -31,7 +31,7 @@ struct MethodSettings
   std::filesystem::path fullModel;  ///< empty: uraftFull is not available
   unsigned iterations = 0;          ///< U-RAFT refinement iterations (0: the model's, or warmStartIterations)
   unsigned warmStartIterations = 1; ///< U-RAFT iterations from a warm start when `iterations` is 0 (as the pipeline)
-  FieldRefinement fieldRefinement = FieldRefinement::DenseInverseSearch; ///< of U-RAFT's fields, as the pipeline
+  FieldRefinementParameters fieldRefinement; ///< of U-RAFT's fields, as the pipeline
   InferencePrecision precision = InferencePrecision::Auto; ///< of the U-RAFT networks
   std::string device = "cpu";                              ///< where the U-RAFT networks run (uraft::ParseDevice)
   int threads = 2;

@@ -56,9 +56,9 @@ struct CompensationParameters
   /** uraft: subtract the network's estimate for the reference registered to itself from every frame's
    *  (itk::URAFTImageRegistrationFilter::SetZeroMotionCalibration). */
   bool zeroMotionCalibration = true;
-  /** uraft: how each network field is refined at full resolution
-   *  (itk::URAFTImageRegistrationFilter::SetFieldRefinement). */
-  FieldRefinement fieldRefinement = FieldRefinement::DenseInverseSearch;
+  /** uraft: how each network field is refined at full resolution, and the settings
+   *  (itk::URAFTImageRegistrationFilter::SetFieldRefinementParameters). */
+  FieldRefinementParameters fieldRefinement;
   /** uraft: arithmetic of the network (itk::URAFTImageRegistrationFilter::SetPrecision). */
   InferencePrecision precision = InferencePrecision::Auto;
   /** uraft: LibTorch threads (0: all cores). The demons use ITK's global default number of threads. */

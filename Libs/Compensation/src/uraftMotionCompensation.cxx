@@ -110,7 +110,7 @@ public:
       filter->SetNumberOfIterations(initial && m_Parameters.iterations == 0 ? m_Parameters.warmStartIterations
                                                                              : m_Parameters.iterations);
       filter->SetZeroMotionCalibration(m_Parameters.zeroMotionCalibration);
-      filter->SetFieldRefinement(m_Parameters.fieldRefinement);
+      filter->SetFieldRefinementParameters(m_Parameters.fieldRefinement);
       filter->SetPrecision(m_Parameters.precision);
       filter->SetNumberOfThreads(m_Parameters.threads);
       filter->Update();

@@ -5,6 +5,8 @@
 
 #include <torch/torch.h>
 
+#include <string>
+
 namespace uraft
 {
 
@@ -17,6 +19,11 @@ struct DenseInverseSearchParameters
    *  medium, 2 for the others). */
   int finestScale = -1;
 };
+
+/** "ultrafast", "fast" or "medium" as DenseInverseSearchParameters::preset; throws std::invalid_argument otherwise. */
+int ParseDenseInverseSearchPreset(const std::string & name);
+/** The preset's name, or its number when it has none. */
+std::string DenseInverseSearchPresetName(int preset);
 
 /** Refines a flow by dense inverse search (cv::DISOpticalFlow, Kroeger et al. 2016): coarse to fine, patches of
  *  8 pixels are matched by inverse-compositional gradient descent, densified, and refined variationally. The flow

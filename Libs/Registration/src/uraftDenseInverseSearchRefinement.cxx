@@ -12,6 +12,29 @@
 
 namespace uraft
 {
+namespace
+{
+const char * const PresetNames[] = { "ultrafast", "fast", "medium" }; // cv::DISOpticalFlow::PRESET_* order
+}
+
+int
+ParseDenseInverseSearchPreset(const std::string & name)
+{
+  for (int preset = 0; preset < 3; ++preset)
+  {
+    if (name == PresetNames[preset])
+    {
+      return preset;
+    }
+  }
+  throw std::invalid_argument("unknown dense inverse search preset '" + name + "' (expected ultrafast, fast or medium)");
+}
+
+std::string
+DenseInverseSearchPresetName(int preset)
+{
+  return preset >= 0 && preset < 3 ? std::string(PresetNames[preset]) : std::to_string(preset);
+}
 
 torch::Tensor
 RefineFlow(const ImageType * fixed, const ImageType * moving, const torch::Tensor & flow,

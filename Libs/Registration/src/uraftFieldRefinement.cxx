@@ -76,17 +76,7 @@ Describe(const FieldRefinementParameters & parameters)
   if (parameters.method == FieldRefinement::DenseInverseSearch)
   {
     const auto & search = parameters.denseInverseSearch;
-    static const char * const presets[] = { "ultrafast", "fast", "medium" };
-    text << " (preset ";
-    if (search.preset >= 0 && search.preset < 3)
-    {
-      text << presets[search.preset];
-    }
-    else
-    {
-      text << search.preset;
-    }
-    text << ", finest scale ";
+    text << " (preset " << DenseInverseSearchPresetName(search.preset) << ", finest scale ";
     if (search.finestScale < 0)
     {
       text << "of the preset)";

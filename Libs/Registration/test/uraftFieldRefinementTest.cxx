@@ -195,6 +195,11 @@ TEST(FieldRefinement, NamesAndSettingsAreChecked)
     EXPECT_EQ(ParseFieldRefinement(ToString(refinement)), refinement);
   }
   EXPECT_THROW(ParseFieldRefinement("demons"), std::invalid_argument);
+  for (const char * preset : { "ultrafast", "fast", "medium" })
+  {
+    EXPECT_EQ(DenseInverseSearchPresetName(ParseDenseInverseSearchPreset(preset)), preset);
+  }
+  EXPECT_THROW(ParseDenseInverseSearchPreset("fine"), std::invalid_argument);
 
   const auto pair = BumpPair({});
   FieldRefinementParameters parameters;

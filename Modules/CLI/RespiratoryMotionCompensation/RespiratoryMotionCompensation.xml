@@ -163,6 +163,16 @@
       <element>none</element>
     </string-enumeration>
     <string-enumeration>
+      <name>disPreset</name>
+      <label>DIS preset</label>
+      <description><![CDATA[uraft, with --fieldRefinement dis: OpenCV's preset of dense inverse search. medium (the default) searches down to 1/2 resolution; fast and ultrafast stop at 1/4 and skip or shorten the variational step: on the benchmark 0.85, 1.07 and 1.13 px, at about 13, 7 and 5 ms per 256 x 256 frame on two cores (Docs/Results.md).]]></description>
+      <longflag>disPreset</longflag>
+      <default>medium</default>
+      <element>medium</element>
+      <element>fast</element>
+      <element>ultrafast</element>
+    </string-enumeration>
+    <string-enumeration>
       <name>precision</name>
       <label>Precision</label>
       <description><![CDATA[uraft: arithmetic of the network: auto (bfloat16 on a CPU that computes it natively, float32 elsewhere), float32 or bfloat16. On such a CPU bfloat16 takes about a sixth less time per frame.]]></description>

@@ -56,7 +56,10 @@ DisplacementFieldType::Pointer RegisterWithURAFT(const cli::Arguments & a, const
   filter->SetModelFileName(a.HasValue("model") ? a.GetString("model") : std::string());
   filter->SetNumberOfIterations(static_cast<unsigned int>(a.GetInt("iterations")));
   filter->SetZeroMotionCalibration(!a.GetBool("skipZeroMotionCalibration"));
-  filter->SetFieldRefinement(ParseFieldRefinement(a.GetString("fieldRefinement")));
+  FieldRefinementParameters refinement;
+  refinement.method = ParseFieldRefinement(a.GetString("fieldRefinement"));
+  refinement.denseInverseSearch.preset = ParseDenseInverseSearchPreset(a.GetString("disPreset"));
+  filter->SetFieldRefinementParameters(refinement);
   filter->SetPrecision(ParseInferencePrecision(a.GetString("precision")));
   filter->SetNumberOfThreads(a.GetInt("threads"));
   filter->SetDevice(a.GetString("device"));
