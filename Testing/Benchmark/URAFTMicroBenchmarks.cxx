@@ -189,8 +189,9 @@ WholeFrameCold(benchmark::State & state)
 }
 
 /** uraft::RefineFlow (as the filter calls it) on a range(0)-pixel square pair shifted by (2, 1) pixels, from zero
- *  motion: range(1) is the uraft::FieldRefinement, range(2) the finest scale of dense inverse search or the pyramid
- *  levels of the variational refinement. */
+ *  motion: range(1) is the uraft::FieldRefinement; for dense inverse search range(2) is the preset and range(3) the
+ *  finest scale (-1: the preset's), for the variational refinement range(2) is the number of pyramid levels
+ *  (range(3) unused). */
 void
 Refinement(benchmark::State & state)
 {
@@ -206,8 +207,15 @@ Refinement(benchmark::State & state)
   const auto start = torch::zeros({ 2, size, size });
   FieldRefinementParameters parameters;
   parameters.method = static_cast<FieldRefinement>(state.range(1));
-  parameters.denseInverseSearch.finestScale = static_cast<int>(state.range(2));
-  parameters.variational.pyramidLevels = static_cast<int>(state.range(2));
+  if (parameters.method == FieldRefinement::DenseInverseSearch)
+  {
+    parameters.denseInverseSearch.preset = static_cast<int>(state.range(2));
+    parameters.denseInverseSearch.finestScale = static_cast<int>(state.range(3));
+  }
+  else
+  {
+    parameters.variational.pyramidLevels = static_cast<int>(state.range(2));
+  }
   for (auto _ : state)
   {
     benchmark::DoNotOptimize(RefineFlow(fixed, moving, start, parameters));
@@ -236,11 +244,14 @@ BENCHMARK(WholeFrame)
 BENCHMARK(WholeFrameCold)->Arg(256)->Unit(benchmark::kMillisecond)->UseRealTime();
 constexpr auto DenseInverseSearch = static_cast<int64_t>(FieldRefinement::DenseInverseSearch);
 constexpr auto Variational = static_cast<int64_t>(FieldRefinement::Variational);
+constexpr int64_t Ultrafast = 0, Fast = 1, Medium = 2; // DenseInverseSearchParameters::preset
 BENCHMARK(Refinement)
-  ->Args({ 256, DenseInverseSearch, 1 })
-  ->Args({ 256, DenseInverseSearch, 0 })
-  ->Args({ 256, Variational, 1 })
-  ->Args({ 256, Variational, 3 })
+  ->Args({ 256, DenseInverseSearch, Medium, -1 })
+  ->Args({ 256, DenseInverseSearch, Medium, 0 })
+  ->Args({ 256, DenseInverseSearch, Fast, -1 })
+  ->Args({ 256, DenseInverseSearch, Ultrafast, -1 })
+  ->Args({ 256, Variational, 1, 0 })
+  ->Args({ 256, Variational, 3, 0 })
   ->Unit(benchmark::kMillisecond)
   ->UseRealTime();
 

@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <iterator>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -20,7 +21,7 @@ const char * const PresetNames[] = { "ultrafast", "fast", "medium" }; // cv::DIS
 int
 ParseDenseInverseSearchPreset(const std::string & name)
 {
-  for (int preset = 0; preset < 3; ++preset)
+  for (int preset = 0; preset < static_cast<int>(std::size(PresetNames)); ++preset)
   {
     if (name == PresetNames[preset])
     {
@@ -33,7 +34,8 @@ ParseDenseInverseSearchPreset(const std::string & name)
 std::string
 DenseInverseSearchPresetName(int preset)
 {
-  return preset >= 0 && preset < 3 ? std::string(PresetNames[preset]) : std::to_string(preset);
+  return preset >= 0 && preset < static_cast<int>(std::size(PresetNames)) ? std::string(PresetNames[preset])
+                                                                         : std::to_string(preset);
 }
 
 torch::Tensor
