@@ -35,6 +35,7 @@ include_directories(SYSTEM ${ITK_INCLUDE_DIRS})
 find_package(VTK 9.1 REQUIRED COMPONENTS
   CommonCore CommonDataModel CommonExecutionModel CommonMath CommonTransforms FiltersGeneral FiltersHybrid ImagingCore IOImage)
 find_package(Torch REQUIRED)
+find_package(OpenMP REQUIRED) # LibTorch's CPU threads; OpenCV's parallel loops are run on them
 find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc video videoio)
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(pugixml REQUIRED)

@@ -12,7 +12,7 @@ add_library(URAFTRegistrationLib STATIC
 target_include_directories(URAFTRegistrationLib PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
 target_link_libraries(URAFTRegistrationLib PUBLIC URAFTCommon URAFTNetwork ${ITK_LIBRARIES}
-  PRIVATE opencv_core opencv_imgproc opencv_video)
+  PRIVATE opencv_core opencv_imgproc opencv_video OpenMP::OpenMP_CXX)
 uraft_target_warnings(URAFTRegistrationLib)
 
 if(BUILD_TESTING)

@@ -43,6 +43,7 @@ RefineFlow(const ImageType * fixed, const ImageType * moving, const torch::Tenso
            const DenseInverseSearchParameters & parameters)
 {
   RequireOneSize(fixed, moving, flow, "dense inverse search");
+  RunOpenCVOnLibTorchThreads();
   if (parameters.preset < cv::DISOpticalFlow::PRESET_ULTRAFAST || parameters.preset > cv::DISOpticalFlow::PRESET_MEDIUM)
   {
     throw std::invalid_argument("dense inverse search: unknown preset " + std::to_string(parameters.preset) +

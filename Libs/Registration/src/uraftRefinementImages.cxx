@@ -2,8 +2,11 @@
 
 #include "uraftImagePreprocessing.h"
 
+#include <opencv2/core/parallel/backend/parallel_for.openmp.hpp>
 #include <opencv2/imgproc.hpp>
 
+#include <memory>
+#include <mutex>
 #include <stdexcept>
 #include <string>
 
@@ -42,6 +45,15 @@ RequireOneSize(const ImageType * fixed, const ImageType * moving, const torch::T
   {
     throw std::invalid_argument(std::string(what) + ": the fixed image, moving image and field differ in size");
   }
+}
+
+void
+RunOpenCVOnLibTorchThreads()
+{
+  static const auto backend = std::make_shared<cv::parallel::openmp::ParallelForBackend>();
+  static std::once_flag installed;
+  std::call_once(installed, [] { cv::parallel::setParallelForBackend(backend, false); });
+  backend->setNumThreads(at::get_num_threads()); // follows LibTorch's count, which may have changed since
 }
 
 torch::Tensor

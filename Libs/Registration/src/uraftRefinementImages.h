@@ -19,6 +19,11 @@ cv::Mat ToNormalizedGray8(const ImageType * image, double smoothingSigma);
 /** Throws std::invalid_argument unless `fixed`, `moving` and `flow` ((2, H, W)) share one size. */
 void RequireOneSize(const ImageType * fixed, const ImageType * moving, const torch::Tensor & flow, const char * what);
 
+/** Runs OpenCV's parallel loops, from now on and process-wide, on the OpenMP threads LibTorch computes on (as many
+ *  as at::get_num_threads()) instead of OpenCV's own pool. On a few cores the two pools compete: LibTorch's idle
+ *  threads keep spinning for a while after each operation, on the cores OpenCV's threads were given. */
+void RunOpenCVOnLibTorchThreads();
+
 /** A contiguous float copy of a (2, H, W) flow, on the CPU, that a refinement may write into. */
 torch::Tensor WritableFlowCopy(const torch::Tensor & flow);
 

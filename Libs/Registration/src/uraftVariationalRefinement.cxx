@@ -35,6 +35,7 @@ RefineFlow(const ImageType * fixed, const ImageType * moving, const torch::Tenso
            const VariationalRefinementParameters & parameters)
 {
   RequireOneSize(fixed, moving, flow, "variational refinement");
+  RunOpenCVOnLibTorchThreads();
   const int height = static_cast<int>(flow.size(1));
   const int width = static_cast<int>(flow.size(2));
   auto refined = WritableFlowCopy(flow);
