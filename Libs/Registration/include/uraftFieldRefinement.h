@@ -36,7 +36,9 @@ struct FieldRefinementParameters
 };
 
 /** The refinement `parameters.method` of a flow in pixels of `fixed`'s grid ((2, H, W), x then y, the network's
- *  output); `moving` must lie on the same grid. None returns a copy. */
+ *  output); `moving` must lie on the same grid. None returns a copy. The first refinement moves OpenCV's parallel
+ *  loops, process-wide, onto the OpenMP threads LibTorch computes on (cv::parallel::setParallelForBackend), so
+ *  that the two libraries' thread pools do not compete for the cores. */
 torch::Tensor RefineFlow(const ImageType * fixed, const ImageType * moving, const torch::Tensor & flow,
                          const FieldRefinementParameters & parameters);
 
