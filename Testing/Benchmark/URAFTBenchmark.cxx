@@ -311,8 +311,7 @@ RunBenchmark(cli::Arguments & a)
   settings.fullModel = a.HasValue("fullModel") ? a.GetString("fullModel") : std::string();
   settings.iterations = static_cast<unsigned>(a.GetInt("iterations"));
   settings.precision = ParseInferencePrecision(a.GetString("precision"));
-  settings.fieldRefinement.method = ParseFieldRefinement(a.GetString("fieldRefinement"));
-  settings.fieldRefinement.denseInverseSearch.preset = ParseDenseInverseSearchPreset(a.GetString("disPreset"));
+  settings.fieldRefinement = ParseFieldRefinementParameters(a.GetString("fieldRefinement"), a.GetString("disPreset"));
   settings.device = a.GetString("device"); // checked where the networks load, in the (forked) runs
   settings.threads = threads;
   settings.scratchDirectory = output;

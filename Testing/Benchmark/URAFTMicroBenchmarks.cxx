@@ -12,6 +12,7 @@
 #include "uraftFieldRefinement.h"
 
 #include <benchmark/benchmark.h>
+#include <opencv2/video/tracking.hpp>
 
 namespace
 {
@@ -244,7 +245,9 @@ BENCHMARK(WholeFrame)
 BENCHMARK(WholeFrameCold)->Arg(256)->Unit(benchmark::kMillisecond)->UseRealTime();
 constexpr auto DenseInverseSearch = static_cast<int64_t>(FieldRefinement::DenseInverseSearch);
 constexpr auto Variational = static_cast<int64_t>(FieldRefinement::Variational);
-constexpr int64_t Ultrafast = 0, Fast = 1, Medium = 2; // DenseInverseSearchParameters::preset
+constexpr int64_t Ultrafast = cv::DISOpticalFlow::PRESET_ULTRAFAST;
+constexpr int64_t Fast = cv::DISOpticalFlow::PRESET_FAST;
+constexpr int64_t Medium = cv::DISOpticalFlow::PRESET_MEDIUM;
 BENCHMARK(Refinement)
   ->Args({ 256, DenseInverseSearch, Medium, -1 })
   ->Args({ 256, DenseInverseSearch, Medium, 0 })

@@ -35,6 +35,10 @@ struct FieldRefinementParameters
   VariationalRefinementParameters variational;
 };
 
+/** The parameters that the command lines' --fieldRefinement and --disPreset name, other settings at their
+ *  defaults; throws std::invalid_argument for an unknown name. */
+FieldRefinementParameters ParseFieldRefinementParameters(const std::string & method, const std::string & disPreset);
+
 /** The refinement `parameters.method` of a flow in pixels of `fixed`'s grid ((2, H, W), x then y, the network's
  *  output); `moving` must lie on the same grid. None returns a copy. The first refinement moves OpenCV's parallel
  *  loops, process-wide, onto the OpenMP threads LibTorch computes on (cv::parallel::setParallelForBackend), so

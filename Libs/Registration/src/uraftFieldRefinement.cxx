@@ -44,6 +44,15 @@ operator<<(std::ostream & os, FieldRefinement refinement)
   return os << ToString(refinement);
 }
 
+FieldRefinementParameters
+ParseFieldRefinementParameters(const std::string & method, const std::string & disPreset)
+{
+  FieldRefinementParameters parameters;
+  parameters.method = ParseFieldRefinement(method);
+  parameters.denseInverseSearch.preset = ParseDenseInverseSearchPreset(disPreset);
+  return parameters;
+}
+
 torch::Tensor
 RefineFlow(const ImageType * fixed, const ImageType * moving, const torch::Tensor & flow,
            const FieldRefinementParameters & parameters)

@@ -200,6 +200,10 @@ TEST(FieldRefinement, NamesAndSettingsAreChecked)
     EXPECT_EQ(DenseInverseSearchPresetName(ParseDenseInverseSearchPreset(preset)), preset);
   }
   EXPECT_THROW(ParseDenseInverseSearchPreset("fine"), std::invalid_argument);
+  const auto parsed = ParseFieldRefinementParameters("variational", "fast");
+  EXPECT_EQ(parsed.method, FieldRefinement::Variational);
+  EXPECT_EQ(DenseInverseSearchPresetName(parsed.denseInverseSearch.preset), "fast");
+  EXPECT_THROW(ParseFieldRefinementParameters("dis", "fine"), std::invalid_argument);
 
   const auto pair = BumpPair({});
   FieldRefinementParameters parameters;

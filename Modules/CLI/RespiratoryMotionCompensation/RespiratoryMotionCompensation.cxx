@@ -106,8 +106,7 @@ CompensationParameters Parameters(const cli::Arguments & a)
   p.computeFrequencyMap = a.HasValue("outputReport"); // only the report shows it
   p.warmStart = !a.GetBool("coldStart");
   p.zeroMotionCalibration = !a.GetBool("skipZeroMotionCalibration");
-  p.fieldRefinement.method = ParseFieldRefinement(a.GetString("fieldRefinement"));
-  p.fieldRefinement.denseInverseSearch.preset = ParseDenseInverseSearchPreset(a.GetString("disPreset"));
+  p.fieldRefinement = ParseFieldRefinementParameters(a.GetString("fieldRefinement"), a.GetString("disPreset"));
   p.precision = ParseInferencePrecision(a.GetString("precision"));
   if (a.HasValue("trackPoint"))
   {

@@ -56,10 +56,8 @@ DisplacementFieldType::Pointer RegisterWithURAFT(const cli::Arguments & a, const
   filter->SetModelFileName(a.HasValue("model") ? a.GetString("model") : std::string());
   filter->SetNumberOfIterations(static_cast<unsigned int>(a.GetInt("iterations")));
   filter->SetZeroMotionCalibration(!a.GetBool("skipZeroMotionCalibration"));
-  FieldRefinementParameters refinement;
-  refinement.method = ParseFieldRefinement(a.GetString("fieldRefinement"));
-  refinement.denseInverseSearch.preset = ParseDenseInverseSearchPreset(a.GetString("disPreset"));
-  filter->SetFieldRefinementParameters(refinement);
+  filter->SetFieldRefinementParameters(
+    ParseFieldRefinementParameters(a.GetString("fieldRefinement"), a.GetString("disPreset")));
   filter->SetPrecision(ParseInferencePrecision(a.GetString("precision")));
   filter->SetNumberOfThreads(a.GetInt("threads"));
   filter->SetDevice(a.GetString("device"));
