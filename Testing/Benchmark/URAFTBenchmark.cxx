@@ -308,7 +308,8 @@ RunBenchmark(cli::Arguments & a)
 
   MethodSettings settings;
   settings.smallModel = a.HasValue("model") ? a.GetString("model") : std::string();
-  settings.fullModel = a.HasValue("fullModel") ? a.GetString("fullModel") : std::string();
+  settings.fullModel = a.HasValue("fullModel") ? std::filesystem::path(a.GetString("fullModel"))
+                                                : ShippedModelPath("uraft-full.pt");
   settings.iterations = static_cast<unsigned>(a.GetInt("iterations"));
   settings.precision = ParseInferencePrecision(a.GetString("precision"));
   settings.fieldRefinement = ParseFieldRefinementParameters(a.GetString("fieldRefinement"), a.GetString("disPreset"));

@@ -27,7 +27,7 @@
     <string-vector>
       <name>methods</name>
       <label>Methods</label>
-      <description><![CDATA[Comma-separated subset of: uraftSmall (the shipped model or --model), uraftFull (needs --fullModel), demons, symmetricDemons, diffeomorphicDemons (ITK), dis (OpenCV DIS, preset medium), farneback (OpenCV), elastix (B-spline, when elastix and transformix are on PATH). Methods that cannot run are reported as not available.]]></description>
+      <description><![CDATA[Comma-separated subset of: uraftSmall (the shipped model or --model), uraftFull (the shipped full model or --fullModel), demons, symmetricDemons, diffeomorphicDemons (ITK), dis (OpenCV DIS, preset medium), farneback (OpenCV), elastix (B-spline, when elastix and transformix are on PATH). Methods that cannot run are reported as not available.]]></description>
       <longflag>methods</longflag>
       <default>uraftSmall,uraftFull,demons,symmetricDemons,diffeomorphicDemons,dis,farneback,elastix</default>
     </string-vector>
@@ -41,7 +41,7 @@
     <file fileExtensions=".pt">
       <name>fullModel</name>
       <label>U-RAFT full model</label>
-      <description><![CDATA[Model file of uraftFull (a full-size RAFT); without it uraftFull is reported as not available.]]></description>
+      <description><![CDATA[Model file of uraftFull (a full-size RAFT); empty uses the full model shipped with the project, and without one uraftFull is reported as not available.]]></description>
       <channel>input</channel>
       <longflag>fullModel</longflag>
     </file>

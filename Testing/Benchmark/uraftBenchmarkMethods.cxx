@@ -341,7 +341,7 @@ Unavailability(const std::string & key, const MethodSettings & settings)
   {
     if (settings.fullModel.empty())
     {
-      return "not available (no --fullModel given)";
+      return "not available (no full model is shipped; give --fullModel)";
     }
     return std::filesystem::is_regular_file(settings.fullModel)
              ? ""

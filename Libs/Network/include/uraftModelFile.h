@@ -10,6 +10,18 @@
 namespace uraft
 {
 
+/** How a model file stores the weights; in memory they are float32 either way. Float16 halves the file (the
+ *  full variant's 21 MB become 11) at a relative rounding of 2^-11, below what bfloat16 inference rounds. */
+enum class WeightStorage
+{
+  Float32,
+  Float16
+};
+
+/** "float32" or "float16"; throws std::invalid_argument otherwise. */
+WeightStorage ParseWeightStorage(const std::string & name);
+std::string ToString(WeightStorage storage);
+
 /** What a model file records besides the weights. */
 struct ModelMetadata
 {
@@ -20,6 +32,7 @@ struct ModelMetadata
   int64_t trainingSteps = 0;
   std::string projectVersion;
   std::string created; ///< ISO 8601 time stamp
+  WeightStorage weightStorage = WeightStorage::Float32;
 };
 
 struct Model
@@ -28,7 +41,8 @@ struct Model
   ModelMetadata metadata;
 };
 
-/** Writes weights and metadata (a LibTorch archive with a format tag), atomically. */
+/** Writes weights and metadata (a LibTorch archive with a format tag), atomically, the weights as
+ *  `metadata.weightStorage` says (float16 files carry format version 2, which older builds refuse). */
 void SaveModel(const Model & model, const std::filesystem::path & path);
 
 /** Loads a model file; a missing, truncated, foreign or incompatible file throws std::runtime_error with a
@@ -38,6 +52,10 @@ Model LoadModel(const std::filesystem::path & path);
 /** The model shipped with the project: $URAFT_MODEL if set, else uraft-small.pt in share/URAFT/Models beside
  *  the running executable's bin folder (the build tree mirrors the install tree). Throws if none exists. */
 std::filesystem::path DefaultModelPath();
+
+/** A model shipped with the project, by file name (uraft-small.pt, uraft-full.pt), in share/URAFT/Models beside
+ *  the running executable's bin folder; empty when it is not there. */
+std::filesystem::path ShippedModelPath(const std::string & fileName);
 
 } // namespace uraft
 

@@ -4,6 +4,7 @@
 
 #include <cstdlib>
 #include <fstream>
+#include <stdexcept>
 #include <unistd.h>
 
 namespace uraft
@@ -14,7 +15,8 @@ namespace
 constexpr const char * DefaultModelFileName = "uraft-small.pt";
 constexpr const char * FormatKey = "uraft.format";
 constexpr const char * FormatName = "U-RAFT model";
-constexpr int64_t FormatVersion = 1;
+constexpr int64_t FormatVersion = 2; // 2: optional float16 weights (uraft.weight_storage)
+constexpr int64_t Float32FormatVersion = 1; // what float32 files still carry, so older builds read them
 
 void
 WriteString(torch::serialize::OutputArchive & archive, const std::string & key, const std::string & value)
@@ -50,14 +52,94 @@ FirstLine(const std::string & text)
   return text.substr(0, text.find('\n'));
 }
 
+/** Module::save's layout (a nested archive per child module) with floating-point tensors stored as float16. */
+void
+SaveHalfPrecision(const torch::nn::Module & module, torch::serialize::OutputArchive & archive)
+{
+  const auto half = [](const torch::Tensor & tensor) {
+    return tensor.is_floating_point() ? tensor.detach().to(torch::kHalf) : tensor.detach();
+  };
+  for (const auto & parameter : module.named_parameters(/*recurse=*/false))
+  {
+    archive.write(parameter.key(), half(parameter.value()));
+  }
+  for (const auto & buffer : module.named_buffers(/*recurse=*/false))
+  {
+    archive.write(buffer.key(), half(buffer.value()), /*is_buffer=*/true);
+  }
+  for (const auto & child : module.named_children())
+  {
+    if (child.value()->is_serializable())
+    {
+      torch::serialize::OutputArchive childArchive(archive.compilation_unit());
+      SaveHalfPrecision(*child.value(), childArchive);
+      archive.write(child.key(), childArchive);
+    }
+  }
+}
+
+/** The reverse, into float32 tensors. Module::load cannot read it: it adopts a stored tensor's storage (set_)
+ *  without its type. */
+void
+LoadHalfPrecision(torch::nn::Module & module, torch::serialize::InputArchive & archive)
+{
+  torch::NoGradGuard noGrad;
+  const auto read = [&archive](const std::string & key, torch::Tensor & target, bool isBuffer) {
+    torch::Tensor stored;
+    archive.read(key, stored, isBuffer);
+    if (stored.sizes() != target.sizes())
+    {
+      throw std::runtime_error("entry " + key + " has another shape");
+    }
+    target.copy_(stored);
+  };
+  for (auto & parameter : module.named_parameters(/*recurse=*/false))
+  {
+    read(parameter.key(), parameter.value(), false);
+  }
+  for (auto & buffer : module.named_buffers(/*recurse=*/false))
+  {
+    read(buffer.key(), buffer.value(), true);
+  }
+  for (const auto & child : module.named_children())
+  {
+    if (child.value()->is_serializable())
+    {
+      torch::serialize::InputArchive childArchive;
+      archive.read(child.key(), childArchive);
+      LoadHalfPrecision(*child.value(), childArchive);
+    }
+  }
+}
+
 } // namespace
+
+WeightStorage
+ParseWeightStorage(const std::string & name)
+{
+  for (const auto storage : { WeightStorage::Float32, WeightStorage::Float16 })
+  {
+    if (name == ToString(storage))
+    {
+      return storage;
+    }
+  }
+  throw std::invalid_argument("unknown weight storage '" + name + "' (expected float32 or float16)");
+}
+
+std::string
+ToString(WeightStorage storage)
+{
+  return storage == WeightStorage::Float16 ? "float16" : "float32";
+}
 
 void
 SaveModel(const Model & model, const std::filesystem::path & path)
 {
   torch::serialize::OutputArchive archive;
   WriteString(archive, FormatKey, FormatName);
-  archive.write("uraft.format_version", c10::IValue(FormatVersion));
+  const bool half = model.metadata.weightStorage == WeightStorage::Float16;
+  archive.write("uraft.format_version", c10::IValue(half ? FormatVersion : Float32FormatVersion));
   WriteString(archive, "uraft.variant", ToString(model.metadata.variant));
   archive.write("uraft.iterations", c10::IValue(static_cast<int64_t>(model.metadata.iterations)));
   archive.write("uraft.normalization.lower", c10::IValue(model.metadata.normalization.lowerPercentile));
@@ -67,7 +149,15 @@ SaveModel(const Model & model, const std::filesystem::path & path)
   WriteString(archive, "uraft.project_version", model.metadata.projectVersion);
   WriteString(archive, "uraft.created", model.metadata.created);
   torch::serialize::OutputArchive weights;
-  model.network->save(weights);
+  if (half)
+  {
+    WriteString(archive, "uraft.weight_storage", ToString(WeightStorage::Float16));
+    SaveHalfPrecision(*model.network, weights);
+  }
+  else
+  {
+    model.network->save(weights);
+  }
   archive.write("uraft.weights", weights);
 
   // Written beside the target and renamed, so a reader never sees half a file.
@@ -122,6 +212,10 @@ LoadModel(const std::filesystem::path & path)
     model.metadata.trainingSteps = static_cast<int64_t>(ReadNumber(archive, "uraft.training_steps"));
     model.metadata.projectVersion = ReadString(archive, "uraft.project_version");
     model.metadata.created = ReadString(archive, "uraft.created");
+    if (version >= 2)
+    {
+      model.metadata.weightStorage = ParseWeightStorage(ReadString(archive, "uraft.weight_storage"));
+    }
   }
   catch (const std::exception & error)
   {
@@ -135,7 +229,14 @@ LoadModel(const std::filesystem::path & path)
     {
       throw std::runtime_error("no weights");
     }
-    model.network->load(weights);
+    if (model.metadata.weightStorage == WeightStorage::Float16)
+    {
+      LoadHalfPrecision(*model.network, weights);
+    }
+    else
+    {
+      model.network->load(weights);
+    }
   }
   catch (const std::exception & error)
   {
@@ -147,26 +248,29 @@ LoadModel(const std::filesystem::path & path)
 }
 
 std::filesystem::path
+ShippedModelPath(const std::string & fileName)
+{
+  // The build tree mirrors the install tree: <prefix>/bin beside <prefix>/share/URAFT/Models.
+  std::error_code error;
+  const auto executable = std::filesystem::read_symlink("/proc/self/exe", error);
+  if (error)
+  {
+    return {};
+  }
+  const auto candidate = executable.parent_path().parent_path() / "share" / "URAFT" / "Models" / fileName;
+  return std::filesystem::is_regular_file(candidate) ? candidate : std::filesystem::path();
+}
+
+std::filesystem::path
 DefaultModelPath()
 {
   if (const char * environment = std::getenv("URAFT_MODEL"); environment && *environment)
   {
     return environment;
   }
-  // The build tree mirrors the install tree: <prefix>/bin beside <prefix>/share/URAFT/Models.
-  std::error_code error;
-  const auto executable = std::filesystem::read_symlink("/proc/self/exe", error);
-  std::vector<std::filesystem::path> candidates;
-  if (!error)
+  if (auto shipped = ShippedModelPath(DefaultModelFileName); !shipped.empty())
   {
-    candidates.push_back(executable.parent_path().parent_path() / "share" / "URAFT" / "Models" / DefaultModelFileName);
-  }
-  for (const auto & candidate : candidates)
-  {
-    if (std::filesystem::is_regular_file(candidate))
-    {
-      return candidate;
-    }
+    return shipped;
   }
   throw std::runtime_error(std::string("no default model found (looked for ") + DefaultModelFileName +
                            " under share/URAFT/Models beside the executable's folder; set URAFT_MODEL or pass --model)");

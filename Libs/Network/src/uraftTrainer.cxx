@@ -157,6 +157,7 @@ Trainer::SaveCheckpoint() const
   std::filesystem::create_directories(directory);
   Model snapshot = m_Model;
   snapshot.metadata.trainingSteps = m_Step;
+  snapshot.metadata.weightStorage = WeightStorage::Float32; // resumed exactly, whatever the initial model's file held
   SaveModel(snapshot, directory / "model.pt");
   torch::save(*m_Optimizer, (directory / "optimizer.pt.partial").string());
   std::filesystem::rename(directory / "optimizer.pt.partial", directory / "optimizer.pt");

@@ -54,6 +54,37 @@ TEST(ModelFile, RoundTripKeepsWeightsAndMetadata)
   }
 }
 
+TEST(ModelFile, HalfPrecisionStorageHalvesTheFileAndLoadsAsFloat)
+{
+  auto model = RandomModel(RAFTVariant::Full);
+  const auto single = TemporaryFile("full-float32.pt");
+  const auto half = TemporaryFile("full-float16.pt");
+  SaveModel(model, single);
+  model.metadata.weightStorage = WeightStorage::Float16;
+  SaveModel(model, half);
+  EXPECT_LT(std::filesystem::file_size(half), 0.55 * std::filesystem::file_size(single));
+
+  auto loaded = LoadModel(half);
+  EXPECT_EQ(loaded.metadata.weightStorage, WeightStorage::Float16);
+  EXPECT_EQ(LoadModel(single).metadata.weightStorage, WeightStorage::Float32);
+  for (const auto & parameter : loaded.network->named_parameters())
+  {
+    EXPECT_EQ(parameter.value().scalar_type(), torch::kFloat) << parameter.key();
+  }
+  for (const auto & buffer : loaded.network->named_buffers())
+  {
+    // Batch norm's step counters are integers and stay so.
+    EXPECT_NE(buffer.value().scalar_type(), torch::kHalf) << buffer.key();
+  }
+  torch::NoGradGuard noGrad;
+  auto a = torch::randn({ 1, 1, 64, 64 });
+  auto b = torch::randn({ 1, 1, 64, 64 });
+  auto expected = model.network->forward(a, b, 2, {}, false).flows.back();
+  auto actual = loaded.network->forward(a, b, 2, {}, false).flows.back();
+  EXPECT_LT((expected - actual).abs().max().item<double>(), 1e-2 * (expected.abs().max().item<double>() + 1e-3));
+  EXPECT_THROW(ParseWeightStorage("int8"), std::invalid_argument);
+}
+
 TEST(ModelFile, MissingForeignAndTruncatedFilesFailClearly)
 {
   auto expectMessage = [](const std::filesystem::path & path, const std::string & fragment) {
@@ -97,4 +128,13 @@ TEST(ModelFile, WritesAtomically)
     EXPECT_EQ(entry.path().string().find(".partial"), std::string::npos) << entry.path();
   }
   EXPECT_THROW(SaveModel(RandomModel(RAFTVariant::Small), "/nonexistent-folder/model.pt"), std::runtime_error);
+}
+
+TEST(ModelFile, ShippedModelsAreFoundBesideTheExecutable)
+{
+  // The build tree mirrors the install tree, so the test executable finds what the project ships.
+  const auto small = ShippedModelPath("uraft-small.pt");
+  ASSERT_FALSE(small.empty());
+  EXPECT_EQ(LoadModel(small).metadata.variant, RAFTVariant::Small);
+  EXPECT_TRUE(ShippedModelPath("no-such-model.pt").empty());
 }

@@ -176,7 +176,9 @@ main(int argc, char * argv[])
     bar.Finish();
 
     const double validation = trainer.Validate();
-    SaveModel(trainer.GetModel(), outputModel);
+    Model trained = trainer.GetModel();
+    trained.metadata.weightStorage = ParseWeightStorage(a.GetString("weightStorage"));
+    SaveModel(trained, outputModel);
     std::cout << "Validation end-point error: " << validation << " px after " << trainer.CompletedSteps() << " steps\n";
     if (a.HasValue("trainingPlot"))
     {

@@ -18,6 +18,15 @@
       <channel>output</channel>
       <description><![CDATA[Trained model file (weights and metadata)]]></description>
     </file>
+    <string-enumeration>
+      <name>weightStorage</name>
+      <label>Weight storage</label>
+      <longflag>weightStorage</longflag>
+      <description><![CDATA[How the output model stores its weights: float32, or float16 for a file of half the size (loaded as float32; checkpoints stay float32)]]></description>
+      <default>float32</default>
+      <element>float32</element>
+      <element>float16</element>
+    </string-enumeration>
     <file multiple="true" fileExtensions=".mha,.mhd,.nrrd,.nii,.nii.gz,.mp4,.avi">
       <name>trainingSequences</name>
       <label>Training sequences</label>
