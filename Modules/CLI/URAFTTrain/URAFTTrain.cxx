@@ -56,6 +56,7 @@ main(int argc, char * argv[])
       throw cli::UsageError("--cropSize must be a multiple of 8");
     }
     const auto outputModel = a.GetString("outputModel");
+    const auto weightStorage = ParseWeightStorage(a.GetString("weightStorage"));
     if (a.HasValue("trainingPlot") && !a.HasValue("log"))
     {
       throw cli::UsageError("--trainingPlot needs --log");
@@ -177,7 +178,7 @@ main(int argc, char * argv[])
 
     const double validation = trainer.Validate();
     Model trained = trainer.GetModel();
-    trained.metadata.weightStorage = ParseWeightStorage(a.GetString("weightStorage"));
+    trained.metadata.weightStorage = weightStorage;
     SaveModel(trained, outputModel);
     std::cout << "Validation end-point error: " << validation << " px after " << trainer.CompletedSteps() << " steps\n";
     if (a.HasValue("trainingPlot"))
