@@ -38,7 +38,7 @@ set_tests_properties(URAFTBenchmarkRecordingsSmoke PROPERTIES LABELS "SharedData
 
 if(benchmark_FOUND)
   add_executable(URAFTMicroBenchmarks URAFTMicroBenchmarks.cxx)
-  target_link_libraries(URAFTMicroBenchmarks PRIVATE URAFTNetwork URAFTRegistrationLib benchmark::benchmark
-    opencv_video)
+  target_link_libraries(URAFTMicroBenchmarks PRIVATE URAFTNetwork URAFTRegistrationLib URAFTCompensation
+    URAFTSimulation benchmark::benchmark opencv_video)
   uraft_executable_defaults(URAFTMicroBenchmarks)
 endif()

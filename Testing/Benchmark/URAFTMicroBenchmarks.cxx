@@ -1,6 +1,7 @@
 // Timings of U-RAFT's parts with Google Benchmark, on 2 threads: encoder, correlation (all-pairs build and lookup
 // against the on-demand lookup), one update step, and a whole frame of a sequence (reference encoded once, warm
-// start from the previous flow) in float32 and in bfloat16; and the refinements of the filter's field.
+// start from the previous flow) in float32 and in bfloat16; the refinements of the filter's field; and a whole
+// sequence registered as the compensation registers it, one frame at a time against frames in parallel.
 //   URAFTMicroBenchmarks [--benchmark_filter=...]   (untrained weights: timings do not depend on them)
 
 #include "uraftCorrelationPyramid.h"
@@ -10,6 +11,8 @@
 #include "uraftTensorImageBridge.h"
 #include "uraftUpdateBlock.h"
 #include "uraftFieldRefinement.h"
+#include "uraftMotionCompensation.h"
+#include "uraftRespiratorySimulation.h"
 
 #include <benchmark/benchmark.h>
 #include <opencv2/video/tracking.hpp>
@@ -224,6 +227,37 @@ Refinement(benchmark::State & state)
   state.SetLabel(Describe(parameters));
 }
 
+/** uraft::RegisterSequence as RespiratoryMotionCompensation runs it (warm starts with one iteration, the DIS
+ *  refinement, bfloat16 where the CPU has it) on a simulated 256 x 256 lung sequence of range(0) frames after the
+ *  reference, range(1) frames at once (CompensationParameters::parallelFrames) on the 2 threads. */
+void
+Sequence(benchmark::State & state)
+{
+  Setup();
+  RespiratorySimulationParameters simulation;
+  simulation.width = 256;
+  simulation.height = 256;
+  simulation.spacing = 0.2;
+  simulation.numberOfFrames = static_cast<unsigned>(state.range(0) + 1);
+  simulation.frameRate = 8.0;
+  simulation.outOfPlane = 0.2;
+  const auto sequence = SimulateRespiratoryUltrasound(simulation).sequence;
+  Model model;
+  model.network = RAFT(SmallConfiguration());
+  model.metadata.iterations = 12;
+  CompensationParameters parameters;
+  parameters.flowEstimator = std::make_shared<FlowEstimator>(model);
+  parameters.threads = Threads;
+  parameters.parallelFrames = static_cast<unsigned>(state.range(1));
+  for (auto _ : state)
+  {
+    benchmark::DoNotOptimize(RegisterSequence(sequence, parameters));
+  }
+  state.SetLabel(std::to_string(state.range(1)) + " frames at once");
+  state.counters["frames/s"] =
+    benchmark::Counter(static_cast<double>(state.iterations() * state.range(0)), benchmark::Counter::kIsRate);
+}
+
 } // namespace
 
 BENCHMARK(Encoder)->Arg(256)->Unit(benchmark::kMillisecond);
@@ -257,5 +291,7 @@ BENCHMARK(Refinement)
   ->Args({ 256, Variational, 3, 0 })
   ->Unit(benchmark::kMillisecond)
   ->UseRealTime();
+
+BENCHMARK(Sequence)->Args({ 96, 1 })->Args({ 96, 2 })->Unit(benchmark::kMillisecond)->UseRealTime();
 
 BENCHMARK_MAIN();

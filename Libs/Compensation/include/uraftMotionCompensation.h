@@ -63,6 +63,12 @@ struct CompensationParameters
   InferencePrecision precision = InferencePrecision::Auto;
   /** uraft: LibTorch threads (0: all cores). The demons use ITK's global default number of threads. */
   int threads = 0;
+  /** Frames registered at once, each on threads / parallelFrames of LibTorch's threads (at least one). The frames,
+   *  in the order below, are split into this many consecutive runs, one per thread; the first frame of each run
+   *  starts from zero. 0 (the default): for U-RAFT on the CPU one frame per thread, up to 8 at once (one 256 x 256
+   *  frame keeps two cores only partly busy: its small convolutions and the refinement's patch search do not
+   *  divide well); one at a time for U-RAFT on a GPU and for the demons, which spread each frame over ITK's threads. */
+  unsigned int parallelFrames = 0;
   /** Start each frame's registration from the previous frame's field (the neighbour on the reference's side):
    *  respiratory motion changes little between frames, so this speeds up convergence and avoids local minima. */
   bool warmStart = true;
@@ -101,10 +107,11 @@ struct CompensationProgress
 using CompensationProgressCallback = std::function<void(const CompensationProgress &)>;
 
 /** Registers every frame to the reference frame: field i (on the reference grid, mm) satisfies
- *  reference(x) ~ frame_i(x + u_i(x)); u_ref = 0. With warmStart, frames are processed outward from the reference
- *  and each starts from its neighbour's field. `callback(done, total)` runs after every frame. Throws
- *  std::invalid_argument for an empty sequence or a reference frame out of range, std::runtime_error (or
- *  itk::ExceptionObject) from the registration. */
+ *  reference(x) ~ frame_i(x + u_i(x)); u_ref = 0. Frames are processed outward from the reference (after it, then
+ *  before it), in parameters.parallelFrames runs at once; with warmStart each frame but the first of its run starts
+ *  from its neighbour's field. `callback(done, total)` runs after every frame, from the registering threads, one
+ *  call at a time. Throws std::invalid_argument for an empty sequence or a reference frame out of range,
+ *  std::runtime_error (or itk::ExceptionObject) from the registration. */
 DisplacementFieldSequence RegisterSequence(const ImageSequence & sequence, const CompensationParameters & parameters,
                                            const std::function<void(std::size_t, std::size_t)> & callback = {});
 

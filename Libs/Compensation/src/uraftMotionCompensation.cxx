@@ -1,6 +1,7 @@
 #include "uraftMotionCompensation.h"
 
 #include "itkURAFTImageRegistrationFilter.h"
+#include "uraftFlowEstimator.h"
 #include "uraftImageIO.h"
 #include "uraftRegistrationMetrics.h"
 
@@ -11,9 +12,13 @@
 #include "itkWarpImageFilter.h"
 
 #include <algorithm>
+#include <atomic>
 #include <cmath>
+#include <future>
+#include <mutex>
 #include <sstream>
 #include <stdexcept>
+#include <thread>
 
 namespace uraft
 {
@@ -70,6 +75,7 @@ public:
   FrameRegistration(const ImageType * reference, const CompensationParameters & parameters)
     : m_Reference(reference)
     , m_Parameters(parameters)
+    , m_Threads(parameters.threads)
   {
     if (parameters.method == CompensationMethod::URAFT)
     {
@@ -95,6 +101,21 @@ public:
     }
   }
 
+  /** A copy for one of several threads that register frames at once: its own estimator state (the reference's
+   *  encoding, the calibration) over the same network, computing on `threads` LibTorch threads. */
+  FrameRegistration ForOneOfSeveralThreads(int threads) const
+  {
+    FrameRegistration copy = *this;
+    if (m_Estimator)
+    {
+      copy.m_Estimator = std::make_shared<FlowEstimator>(m_Estimator->GetModel(), m_Estimator->Device());
+    }
+    copy.m_Threads = threads;
+    return copy;
+  }
+
+  bool RunsOnGPU() const { return m_Estimator && !m_Estimator->Device().is_cpu(); }
+
   DisplacementFieldType::Pointer Register(const ImageType * frame, const DisplacementFieldType * initial) const
   {
     if (m_Parameters.method == CompensationMethod::URAFT)
@@ -112,7 +133,7 @@ public:
       filter->SetZeroMotionCalibration(m_Parameters.zeroMotionCalibration);
       filter->SetFieldRefinementParameters(m_Parameters.fieldRefinement);
       filter->SetPrecision(m_Parameters.precision);
-      filter->SetNumberOfThreads(m_Parameters.threads);
+      filter->SetNumberOfThreads(m_Threads);
       filter->Update();
       DisplacementFieldType::Pointer field = filter->GetOutput();
       field->DisconnectPipeline();
@@ -126,8 +147,44 @@ public:
 private:
   const ImageType * m_Reference;
   const CompensationParameters & m_Parameters;
+  int m_Threads;
   std::shared_ptr<FlowEstimator> m_Estimator;
   DemonsParameters m_Demons;
+};
+
+int AvailableThreads(const CompensationParameters & parameters)
+{
+  return parameters.threads > 0 ? parameters.threads : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+}
+
+std::size_t ParallelFrames(const CompensationParameters & parameters, const FrameRegistration & registration)
+{
+  if (parameters.parallelFrames > 0)
+  {
+    return parameters.parallelFrames;
+  }
+  if (parameters.method != CompensationMethod::URAFT || registration.RunsOnGPU())
+  {
+    return 1;
+  }
+  return static_cast<std::size_t>(std::clamp(AvailableThreads(parameters), 1, 8));
+}
+
+/** LibTorch's intra-op thread count for a scope (threads started in it take this count), restored after it. */
+class LibTorchThreadsScope
+{
+public:
+  explicit LibTorchThreadsScope(int threads)
+    : m_Previous(at::get_num_threads())
+  {
+    SetNumberOfThreads(threads);
+  }
+  ~LibTorchThreadsScope() { SetNumberOfThreads(m_Previous); }
+  LibTorchThreadsScope(const LibTorchThreadsScope &) = delete;
+  LibTorchThreadsScope & operator=(const LibTorchThreadsScope &) = delete;
+
+private:
+  int m_Previous;
 };
 
 void CheckSequence(const ImageSequence & sequence, std::size_t referenceFrame)
@@ -177,17 +234,63 @@ DisplacementFieldSequence RegisterSequence(const ImageSequence & sequence, const
   {
     order.push_back(i);
   }
+
+  // Run r registers order[r * size / runs, (r + 1) * size / runs) in order, each frame from its predecessor's field.
+  const std::size_t runs = std::max<std::size_t>(1, std::min(order.size(), ParallelFrames(parameters, registration)));
+  std::mutex progressLock;
   std::size_t done = 0;
-  for (const std::size_t i : order)
-  {
-    const std::size_t neighbour = i > ref ? i - 1 : i + 1;
-    const DisplacementFieldType * initial =
-      parameters.warmStart && neighbour != ref ? result.fields[neighbour].GetPointer() : nullptr;
-    result.fields[i] = registration.Register(sequence.frames[i], initial);
-    if (callback)
+  std::atomic<bool> failed{ false };
+  auto registerRun = [&](const FrameRegistration & runRegistration, std::size_t run) {
+    const std::size_t begin = run * order.size() / runs;
+    const std::size_t end = (run + 1) * order.size() / runs;
+    for (std::size_t k = begin; k < end && !failed; ++k)
     {
-      callback(++done, order.size());
+      const std::size_t i = order[k];
+      const std::size_t neighbour = i > ref ? i - 1 : i + 1;
+      const bool warm = parameters.warmStart && k > begin && order[k - 1] == neighbour;
+      result.fields[i] = runRegistration.Register(sequence.frames[i], warm ? result.fields[neighbour].GetPointer() : nullptr);
+      if (callback)
+      {
+        const std::lock_guard<std::mutex> lock(progressLock);
+        callback(++done, order.size());
+      }
     }
+  };
+  if (runs <= 1)
+  {
+    registerRun(registration, 0);
+    return result;
+  }
+
+  const int threadsPerRun = std::max(1, AvailableThreads(parameters) / static_cast<int>(runs));
+  const LibTorchThreadsScope threads(threadsPerRun);
+  std::vector<FrameRegistration> runRegistrations;
+  for (std::size_t run = 0; run < runs; ++run)
+  {
+    runRegistrations.push_back(registration.ForOneOfSeveralThreads(threadsPerRun));
+  }
+  std::vector<std::future<void>> runsDone; // their destructors wait, should starting a later run throw
+  for (std::size_t run = 0; run < runs; ++run)
+  {
+    runsDone.push_back(std::async(std::launch::async, [&, run] {
+      try
+      {
+        registerRun(runRegistrations[run], run);
+      }
+      catch (...)
+      {
+        failed = true; // the other runs stop after their current frame
+        throw;
+      }
+    }));
+  }
+  for (auto & run : runsDone)
+  {
+    run.wait();
+  }
+  for (auto & run : runsDone)
+  {
+    run.get(); // rethrows the first run's failure
   }
   return result;
 }

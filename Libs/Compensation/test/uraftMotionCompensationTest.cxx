@@ -14,6 +14,7 @@
 #include <filesystem>
 #include <iostream>
 #include <string>
+#include <vector>
 
 namespace
 {
@@ -174,6 +175,60 @@ TEST(MotionCompensation, ModelQualityURAFTLeavesLessResidualMotionThanDemons)
   std::cout << "residual against truth: uraft " << uraft.first << " mm, diffeomorphic demons " << demons.first
             << " mm (true motion " << uraft.second << " mm)" << std::endl;
   EXPECT_LT(uraft.first, demons.first);
+}
+
+TEST(MotionCompensation, FramesRegisteredInParallelRunsMatchOneAtATime)
+{
+  if (const std::string missing = MissingModel(); !missing.empty())
+  {
+    GTEST_SKIP() << "no U-RAFT model: " << missing;
+  }
+  const RespiratorySimulation simulation = SimulateRespiratoryUltrasound(Breathing(Tissue::Liver, 24));
+  CompensationParameters parameters;
+  parameters.method = CompensationMethod::URAFT;
+  parameters.referenceFrame = 4; // runs in both directions from the reference
+  parameters.parallelFrames = 1;
+  const auto oneAtATime = RegisterSequence(simulation.sequence, parameters);
+  parameters.parallelFrames = 3;
+  std::vector<std::size_t> progress;
+  const auto inRuns = RegisterSequence(simulation.sequence, parameters,
+                                       [&](std::size_t done, std::size_t total) {
+                                         EXPECT_EQ(total, 23u);
+                                         progress.push_back(done);
+                                       });
+
+  ASSERT_EQ(inRuns.fields.size(), 24u);
+  EXPECT_EQ(inRuns.timestamps, simulation.sequence.timestamps);
+  EXPECT_EQ(MeanDisplacementMagnitude(inRuns.fields[4]), 0.0);
+  // Each frame is found as one at a time finds it: exactly in the first run, and within a few micrometres from the
+  // first frame of another run on (which starts from zero instead of its neighbour's field).
+  for (std::size_t i = 0; i < 24; ++i)
+  {
+    ASSERT_TRUE(SameGrid(inRuns.fields[i], simulation.sequence.frames[4]));
+    EXPECT_LT(ResidualMotion(oneAtATime.fields[i], inRuns.fields[i], Inner()), 0.02) << "frame " << i;
+  }
+  const double motion = ResidualAgainstTruth(oneAtATime, simulation.groundTruth).second;
+  EXPECT_NEAR(ResidualAgainstTruth(inRuns, simulation.groundTruth).first,
+              ResidualAgainstTruth(oneAtATime, simulation.groundTruth).first, 0.01 * motion);
+  // One report per frame, one at a time, counting up.
+  ASSERT_EQ(progress.size(), 23u);
+  for (std::size_t k = 0; k < progress.size(); ++k)
+  {
+    EXPECT_EQ(progress[k], k + 1);
+  }
+}
+
+TEST(MotionCompensation, AFailureInAParallelRunReachesTheCaller)
+{
+  const RespiratorySimulation simulation = SimulateRespiratoryUltrasound(Breathing(Tissue::Liver, 6));
+  CompensationParameters parameters;
+  parameters.method = CompensationMethod::Demons;
+  parameters.parallelFrames = 2;
+  parameters.demons.iterations.assign(17, 10); // more pyramid levels than a 64-pixel frame has
+  EXPECT_THROW(RegisterSequence(simulation.sequence, parameters), std::invalid_argument);
+  parameters.demons.iterations.assign(2, 10);
+  const auto fields = RegisterSequence(simulation.sequence, parameters);
+  EXPECT_EQ(fields.fields.size(), 6u);
 }
 
 TEST(MotionCompensation, URAFTWithAMissingModelFailsClearly)

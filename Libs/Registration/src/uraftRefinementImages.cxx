@@ -53,7 +53,15 @@ RunOpenCVOnLibTorchThreads()
   static const auto backend = std::make_shared<cv::parallel::openmp::ParallelForBackend>();
   static std::once_flag installed;
   std::call_once(installed, [] { cv::parallel::setParallelForBackend(backend, false); });
-  backend->setNumThreads(at::get_num_threads()); // follows LibTorch's count, which may have changed since
+  // Follows LibTorch's count, which may have changed since. Frames refined on several threads at once (RegisterSequence)
+  // all come here: only a changed count is written, under a lock.
+  static std::mutex countLock;
+  const int threads = at::get_num_threads();
+  const std::lock_guard<std::mutex> lock(countLock);
+  if (backend->getNumThreads() != threads)
+  {
+    backend->setNumThreads(threads);
+  }
 }
 
 torch::Tensor

@@ -97,6 +97,7 @@ CompensationParameters Parameters(const cli::Arguments & a)
   }
   p.iterations = static_cast<unsigned int>(a.GetInt("iterations"));
   p.threads = a.GetInt("threads");
+  p.parallelFrames = static_cast<unsigned int>(a.GetInt("parallelFrames"));
   p.region.borderMargin = static_cast<unsigned int>(a.GetInt("borderMargin"));
   p.spectrum.minimumRate = a.GetDouble("minimumRate");
   p.spectrum.maximumRate = a.GetDouble("maximumRate");

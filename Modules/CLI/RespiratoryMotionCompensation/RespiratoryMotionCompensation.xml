@@ -194,6 +194,18 @@
         <step>1</step>
       </constraints>
     </integer>
+    <integer>
+      <name>parallelFrames</name>
+      <label>Frames at once</label>
+      <description><![CDATA[Number of frames registered at the same time, each on threads / parallelFrames threads. The frames are split into this many consecutive runs; the first frame of each run starts from zero instead of its neighbour's field. 0 (the default): for uraft on the CPU one frame per thread (up to 8), since a single frame keeps two cores only partly busy; one at a time for uraft on a GPU and for the demons, which spread each frame over all threads.]]></description>
+      <longflag>parallelFrames</longflag>
+      <default>0</default>
+      <constraints>
+        <minimum>0</minimum>
+        <maximum>64</maximum>
+        <step>1</step>
+      </constraints>
+    </integer>
   </parameters>
 
   <parameters advanced="true">
