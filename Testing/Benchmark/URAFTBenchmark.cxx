@@ -309,7 +309,7 @@ RunBenchmark(cli::Arguments & a)
   MethodSettings settings;
   settings.smallModel = a.HasValue("model") ? a.GetString("model") : std::string();
   settings.fullModel = a.HasValue("fullModel") ? std::filesystem::path(a.GetString("fullModel"))
-                                                : ShippedModelPath("uraft-full.pt");
+                                                : ShippedModelPath(ShippedFullModelFileName);
   settings.iterations = static_cast<unsigned>(a.GetInt("iterations"));
   settings.precision = ParseInferencePrecision(a.GetString("precision"));
   settings.fieldRefinement = ParseFieldRefinementParameters(a.GetString("fieldRefinement"), a.GetString("disPreset"));

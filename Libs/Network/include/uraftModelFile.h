@@ -49,6 +49,10 @@ void SaveModel(const Model & model, const std::filesystem::path & path);
  *  one-line message naming the file. The network is returned in evaluation mode on the CPU. */
 Model LoadModel(const std::filesystem::path & path);
 
+/** File names of the models shipped with the project (Resources/Models, installed in share/URAFT/Models). */
+inline constexpr const char * ShippedSmallModelFileName = "uraft-small.pt"; ///< the default model
+inline constexpr const char * ShippedFullModelFileName = "uraft-full.pt";
+
 /** The model shipped with the project: $URAFT_MODEL if set, else uraft-small.pt in share/URAFT/Models beside
  *  the running executable's bin folder (the build tree mirrors the install tree). Throws if none exists. */
 std::filesystem::path DefaultModelPath();

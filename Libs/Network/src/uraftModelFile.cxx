@@ -12,7 +12,6 @@ namespace uraft
 namespace
 {
 
-constexpr const char * DefaultModelFileName = "uraft-small.pt";
 constexpr const char * FormatKey = "uraft.format";
 constexpr const char * FormatName = "U-RAFT model";
 constexpr int64_t FormatVersion = 2; // 2: optional float16 weights (uraft.weight_storage)
@@ -268,11 +267,11 @@ DefaultModelPath()
   {
     return environment;
   }
-  if (auto shipped = ShippedModelPath(DefaultModelFileName); !shipped.empty())
+  if (auto shipped = ShippedModelPath(ShippedSmallModelFileName); !shipped.empty())
   {
     return shipped;
   }
-  throw std::runtime_error(std::string("no default model found (looked for ") + DefaultModelFileName +
+  throw std::runtime_error(std::string("no default model found (looked for ") + ShippedSmallModelFileName +
                            " under share/URAFT/Models beside the executable's folder; set URAFT_MODEL or pass --model)");
 }
 
