@@ -69,8 +69,9 @@ struct CompensationParameters
    *  frame keeps two cores only partly busy: its small convolutions and the refinement's patch search do not
    *  divide well); one at a time for U-RAFT on a GPU and for the demons, which spread each frame over ITK's threads. */
   unsigned int parallelFrames = 0;
-  /** Start each frame's registration from the previous frame's field (the neighbour on the reference's side):
-   *  respiratory motion changes little between frames, so this speeds up convergence and avoids local minima. */
+  /** Start each frame's registration from the previous frame's field (the neighbour on the reference's side; not
+   *  for the first frame of each run, see parallelFrames): respiratory motion changes little between frames, so this
+   *  speeds up convergence and avoids local minima. */
   bool warmStart = true;
   /** Settings of the demons methods (the variant is taken from `method`). */
   DemonsParameters demons;
