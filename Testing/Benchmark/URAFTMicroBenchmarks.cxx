@@ -14,6 +14,8 @@
 #include "uraftMotionCompensation.h"
 #include "uraftRespiratorySimulation.h"
 
+#include "itkMultiThreaderBase.h"
+
 #include <benchmark/benchmark.h>
 #include <opencv2/video/tracking.hpp>
 
@@ -227,21 +229,28 @@ Refinement(benchmark::State & state)
   state.SetLabel(Describe(parameters));
 }
 
+/** A simulated 256 x 256 lung sequence as the main job's, of `frames` frames. */
+RespiratorySimulation
+SimulatedLung(int64_t frames)
+{
+  RespiratorySimulationParameters simulation;
+  simulation.width = 256;
+  simulation.height = 256;
+  simulation.spacing = 0.2;
+  simulation.numberOfFrames = static_cast<unsigned>(frames);
+  simulation.frameRate = 8.0;
+  simulation.outOfPlane = 0.2;
+  return SimulateRespiratoryUltrasound(simulation);
+}
+
 /** uraft::RegisterSequence as RespiratoryMotionCompensation runs it (warm starts with one iteration, the DIS
- *  refinement, bfloat16 where the CPU has it) on a simulated 256 x 256 lung sequence of range(0) frames after the
+ *  refinement, bfloat16 where the CPU has it) on SimulatedLung of range(0) frames after the
  *  reference, range(1) frames at once (CompensationParameters::parallelFrames) on the 2 threads. */
 void
 Sequence(benchmark::State & state)
 {
   Setup();
-  RespiratorySimulationParameters simulation;
-  simulation.width = 256;
-  simulation.height = 256;
-  simulation.spacing = 0.2;
-  simulation.numberOfFrames = static_cast<unsigned>(state.range(0) + 1);
-  simulation.frameRate = 8.0;
-  simulation.outOfPlane = 0.2;
-  const auto sequence = SimulateRespiratoryUltrasound(simulation).sequence;
+  const auto sequence = SimulatedLung(state.range(0) + 1).sequence;
   Model model;
   model.network = RAFT(SmallConfiguration());
   model.metadata.iterations = 12;
@@ -256,6 +265,30 @@ Sequence(benchmark::State & state)
   state.SetLabel(std::to_string(state.range(1)) + " frames at once");
   state.counters["frames/s"] =
     benchmark::Counter(static_cast<double>(state.iterations() * state.range(0)), benchmark::Counter::kIsRate);
+}
+
+/** The compensation's stages after the registration, on SimulatedLung of range(0) frames with its true
+ *  fields: warping every frame onto the reference (uraft::WarpSequence). */
+void
+Warping(benchmark::State & state)
+{
+  itk::MultiThreaderBase::SetGlobalDefaultNumberOfThreads(Threads);
+  const auto simulation = SimulatedLung(state.range(0));
+  for (auto _ : state)
+  {
+    benchmark::DoNotOptimize(WarpSequence(simulation.sequence, simulation.groundTruth));
+  }
+}
+
+/** The respiratory signal of those fields (uraft::RespiratorySignal, first principal component). */
+void
+PrincipalComponentSignal(benchmark::State & state)
+{
+  const auto simulation = SimulatedLung(state.range(0));
+  for (auto _ : state)
+  {
+    benchmark::DoNotOptimize(RespiratorySignal(simulation.groundTruth));
+  }
 }
 
 } // namespace
@@ -293,5 +326,7 @@ BENCHMARK(Refinement)
   ->UseRealTime();
 
 BENCHMARK(Sequence)->Args({ 96, 1 })->Args({ 96, 2 })->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(Warping)->Arg(240)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(PrincipalComponentSignal)->Arg(240)->Unit(benchmark::kMillisecond)->UseRealTime();
 
 BENCHMARK_MAIN();

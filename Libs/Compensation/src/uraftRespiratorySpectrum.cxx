@@ -379,30 +379,44 @@ std::vector<double> RespiratorySignal(const DisplacementFieldSequence & fields, 
   const auto direction = fields.fields.front()->GetDirection();
   const double axial[2] = { direction[0][1], direction[1][1] };
 
+  const bool principalComponent = method == RespiratorySignalMethod::PrincipalComponent && frames >= 2;
   std::vector<double> meanAxial(frames, 0.0);
-  Eigen::MatrixXd samples(static_cast<Eigen::Index>(frames), static_cast<Eigen::Index>(2 * p));
-  for (std::size_t i = 0; i < frames; ++i)
+  // The frames x frames Gram matrix of the samples centred over time, summed over blocks of pixels: each block
+  // holds every frame's values of its pixels (one column per frame), so it is centred on its own and stays small
+  // (a matrix of all the samples, 63 MB for 240 frames, spent more time in fresh pages than in the products).
+  constexpr std::size_t BlockPixels = 1024;
+  Eigen::MatrixXd block(static_cast<Eigen::Index>(2 * std::min(BlockPixels, p)), static_cast<Eigen::Index>(frames));
+  Eigen::MatrixXd gram = Eigen::MatrixXd::Zero(static_cast<Eigen::Index>(frames), static_cast<Eigen::Index>(frames));
+  for (std::size_t first = 0; first < p; first += BlockPixels)
   {
-    const VectorType * buffer = fields.fields[i]->GetBufferPointer();
-    for (std::size_t j = 0; j < p; ++j)
+    const std::size_t count = std::min(BlockPixels, p - first);
+    for (std::size_t i = 0; i < frames; ++i)
     {
-      const VectorType & u = buffer[pixels[j]];
-      samples(static_cast<Eigen::Index>(i), static_cast<Eigen::Index>(2 * j)) = u[0];
-      samples(static_cast<Eigen::Index>(i), static_cast<Eigen::Index>(2 * j + 1)) = u[1];
-      meanAxial[i] += (axial[0] * u[0] + axial[1] * u[1]) / static_cast<double>(p);
+      const VectorType * buffer = fields.fields[i]->GetBufferPointer();
+      double * column = block.col(static_cast<Eigen::Index>(i)).data();
+      for (std::size_t j = 0; j < count; ++j)
+      {
+        const VectorType & u = buffer[pixels[first + j]];
+        column[2 * j] = u[0];
+        column[2 * j + 1] = u[1];
+        meanAxial[i] += (axial[0] * u[0] + axial[1] * u[1]) / static_cast<double>(p);
+      }
+    }
+    if (principalComponent)
+    {
+      auto samples = block.topRows(static_cast<Eigen::Index>(2 * count));
+      const Eigen::VectorXd mean = samples.rowwise().mean();
+      samples.colwise() -= mean;
+      // Symmetric rank update (half the products of samples^T * samples); the solver reads the lower triangle.
+      gram.selfadjointView<Eigen::Lower>().rankUpdate(samples.transpose());
     }
   }
-  if (method == RespiratorySignalMethod::MeanAxial || frames < 2)
+  if (!principalComponent)
   {
     return meanAxial;
   }
 
-  // First principal component through the frames x frames Gram matrix of the centred samples.
-  const Eigen::RowVectorXd mean = samples.colwise().mean();
-  samples.rowwise() -= mean;
-  // Symmetric rank update (half the products of samples * samples^T); the solver reads the lower triangle.
-  Eigen::MatrixXd gram = Eigen::MatrixXd::Zero(samples.rows(), samples.rows());
-  gram.selfadjointView<Eigen::Lower>().rankUpdate(samples);
+  // First principal component through the Gram matrix.
   Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> solver(gram);
   if (solver.info() != Eigen::Success)
   {
