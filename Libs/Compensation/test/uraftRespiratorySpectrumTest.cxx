@@ -248,6 +248,55 @@ TEST(RespiratorySignal, PrincipalComponentFollowsTheBreathingWithItsSign)
   EXPECT_THROW(RespiratorySignal(DisplacementFieldSequence{}), std::invalid_argument);
 }
 
+TEST(RespiratorySignal, PrincipalComponentOfOneModeIsItsTimeCourseTimesItsRootMeanSquare)
+{
+  // u_i(x) = s_i m(x) on 100 x 50 pixels (the Gram matrix is summed over several blocks of pixels): the first
+  // component's score is (s_i - mean s) times the root mean square of |m| over the pixels.
+  const unsigned width = 100;
+  const unsigned height = 50;
+  std::vector<double> s(40);
+  for (std::size_t i = 0; i < s.size(); ++i)
+  {
+    s[i] = std::pow(std::sin(Pi * 15.0 / 60.0 * i / 8.0), 2);
+  }
+  auto mode = [&](unsigned x, unsigned y) {
+    VectorType m;
+    m[0] = static_cast<float>(0.2 * std::cos(x / 7.0));
+    m[1] = static_cast<float>(0.5 + y / static_cast<double>(height));
+    return m;
+  };
+  double squares = 0.0;
+  for (unsigned y = 0; y < height; ++y)
+  {
+    for (unsigned x = 0; x < width; ++x)
+    {
+      squares += mode(x, y).GetSquaredNorm();
+    }
+  }
+  const double rms = std::sqrt(squares / (width * height));
+  DisplacementFieldSequence sequence;
+  for (std::size_t i = 0; i < s.size(); ++i)
+  {
+    auto field = MakeField(width, height);
+    for (unsigned y = 0; y < height; ++y)
+    {
+      for (unsigned x = 0; x < width; ++x)
+      {
+        field->SetPixel({ { x, y } }, static_cast<float>(s[i]) * mode(x, y));
+      }
+    }
+    sequence.fields.push_back(field);
+    sequence.timestamps.push_back(static_cast<double>(i) / 8.0);
+  }
+  const double mean = std::accumulate(s.begin(), s.end(), 0.0) / static_cast<double>(s.size());
+  const auto signal = RespiratorySignal(sequence);
+  ASSERT_EQ(signal.size(), s.size());
+  for (std::size_t i = 0; i < s.size(); ++i)
+  {
+    EXPECT_NEAR(signal[i], (s[i] - mean) * rms, 1e-5) << "frame " << i;
+  }
+}
+
 TEST(RespiratorySignal, DominantFrequencyMapSeparatesRegionsMovingAtDifferentRates)
 {
   // Left half breathes at 12 breaths/min axially, right half at 24 laterally; no motion in the last row.
