@@ -9,6 +9,7 @@
 #include "itkImageFileWriter.h"
 #include "itkImageIOFactory.h"
 #include "itkImageSeriesReader.h"
+#include "itkJoinSeriesImageFilter.h"
 #include "itkMetaDataObject.h"
 #include "itkVectorImage.h"
 
@@ -204,16 +205,18 @@ MakeFrame(const TImage3 * image)
 }
 
 /** Writes through AtomicOutput. Compression pays for 8-bit images; float data (speckle, displacements) barely
- *  compresses and would only slow writing down. */
+ *  compresses and would only slow writing down. With `streamDivisions` > 1, formats that can (uncompressed
+ *  MetaImage) pull the image from its pipeline and write it in that many pieces. */
 template <typename TImage>
 void
-WriteAtomically(const TImage * image, const std::filesystem::path & path, bool compress)
+WriteAtomically(const TImage * image, const std::filesystem::path & path, bool compress, unsigned streamDivisions = 1)
 {
   AtomicOutput output(path);
   auto writer = itk::ImageFileWriter<TImage>::New();
   writer->SetInput(image);
   writer->SetFileName(output.TemporaryPath().string());
   writer->SetUseCompression(compress);
+  writer->SetNumberOfStreamDivisions(streamDivisions); // formats that cannot stream are written in one piece
   try
   {
     writer->Update();
@@ -712,9 +715,6 @@ WriteSequence(const ImageSequence & sequence, const std::filesystem::path & path
       timestamps.push_back(static_cast<double>(k));
     }
   }
-  ImageSequence timed{ sequence.frames, timestamps };
-  SequenceImageType::Pointer stack = StackFrames(timed);
-
   itk::MetaDataDictionary dictionary;
   if (IsMetaOrNrrd(path))
   {
@@ -723,6 +723,7 @@ WriteSequence(const ImageSequence & sequence, const std::filesystem::path & path
   }
   if (asUInt8)
   {
+    SequenceImageType::Pointer stack = StackFrames(ImageSequence{ sequence.frames, timestamps });
     auto bytes = UInt8SequenceImageType::New();
     bytes->CopyInformation(stack);
     bytes->SetRegions(stack->GetLargestPossibleRegion());
@@ -740,8 +741,19 @@ WriteSequence(const ImageSequence & sequence, const std::filesystem::path & path
   }
   else
   {
+    // Joined a few frames at a time as the writer streams them (formats that can), not copied into one volume first.
+    auto join = itk::JoinSeriesImageFilter<ImageType, SequenceImageType>::New();
+    for (std::size_t k = 0; k < sequence.frames.size(); ++k)
+    {
+      join->SetInput(static_cast<unsigned>(k), sequence.frames[k]);
+    }
+    join->SetSpacing(MeanInterval(timestamps));
+    join->SetOrigin(0.0);
+    join->UpdateOutputInformation();
+    SequenceImageType * stack = join->GetOutput();
     stack->SetMetaDataDictionary(dictionary);
-    WriteAtomically(stack.GetPointer(), path, false);
+    const auto divisions = static_cast<unsigned>(std::max<std::size_t>(1, sequence.frames.size() / 16));
+    WriteAtomically(stack, path, false, divisions);
   }
 }
 
