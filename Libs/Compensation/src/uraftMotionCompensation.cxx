@@ -8,6 +8,7 @@
 #include "itkImageRegionConstIterator.h"
 #include "itkImageRegionIterator.h"
 #include "itkLinearInterpolateImageFunction.h"
+#include "itkMultiThreaderBase.h"
 #include "itkVectorLinearInterpolateImageFunction.h"
 #include "itkWarpImageFilter.h"
 
@@ -295,9 +296,16 @@ DisplacementFieldSequence RegisterSequence(const ImageSequence & sequence, const
   return result;
 }
 
-ImageType::Pointer WarpFrame(const ImageType * frame, const DisplacementFieldType * field)
+namespace
+{
+
+ImageType::Pointer WarpFrame(const ImageType * frame, const DisplacementFieldType * field, unsigned workUnits)
 {
   auto warp = itk::WarpImageFilter<ImageType, ImageType, DisplacementFieldType>::New();
+  if (workUnits > 0)
+  {
+    warp->SetNumberOfWorkUnits(workUnits);
+  }
   warp->SetInput(frame);
   warp->SetDisplacementField(field);
   warp->SetOutputParametersFromImage(field);
@@ -309,6 +317,13 @@ ImageType::Pointer WarpFrame(const ImageType * frame, const DisplacementFieldTyp
   return output;
 }
 
+} // namespace
+
+ImageType::Pointer WarpFrame(const ImageType * frame, const DisplacementFieldType * field)
+{
+  return WarpFrame(frame, field, 0);
+}
+
 ImageSequence WarpSequence(const ImageSequence & sequence, const DisplacementFieldSequence & fields)
 {
   if (sequence.frames.size() != fields.fields.size())
@@ -317,10 +332,27 @@ ImageSequence WarpSequence(const ImageSequence & sequence, const DisplacementFie
   }
   ImageSequence result;
   result.timestamps = sequence.timestamps;
-  result.frames.reserve(sequence.frames.size());
-  for (std::size_t i = 0; i < sequence.frames.size(); ++i)
+  result.frames.resize(sequence.frames.size());
+  // Frames on ITK's threads, each frame in one piece: a frame is too small for its division to pay.
+  const std::size_t threads = std::max<std::size_t>(1, itk::MultiThreaderBase::GetGlobalDefaultNumberOfThreads());
+  const std::size_t runs = std::max<std::size_t>(1, std::min(threads, sequence.frames.size()));
+  std::vector<std::future<void>> runsDone;
+  for (std::size_t run = 0; run < runs; ++run)
   {
-    result.frames.push_back(WarpFrame(sequence.frames[i], fields.fields[i]));
+    runsDone.push_back(std::async(std::launch::async, [&, run] {
+      for (std::size_t i = run; i < sequence.frames.size(); i += runs)
+      {
+        result.frames[i] = WarpFrame(sequence.frames[i], fields.fields[i], 1);
+      }
+    }));
+  }
+  for (auto & run : runsDone)
+  {
+    run.wait();
+  }
+  for (auto & run : runsDone)
+  {
+    run.get();
   }
   return result;
 }
