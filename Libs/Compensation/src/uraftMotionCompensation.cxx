@@ -188,6 +188,26 @@ private:
   int m_Previous;
 };
 
+/** Runs task(0) .. task(count - 1), each on a thread of its own, waits for all of them and rethrows the first
+ *  task's failure. Should starting a later thread throw, the futures' destructors still wait for the started ones. */
+template <typename Task>
+void RunConcurrently(std::size_t count, const Task & task)
+{
+  std::vector<std::future<void>> running;
+  for (std::size_t index = 0; index < count; ++index)
+  {
+    running.push_back(std::async(std::launch::async, [&task, index] { task(index); }));
+  }
+  for (auto & future : running)
+  {
+    future.wait();
+  }
+  for (auto & future : running)
+  {
+    future.get();
+  }
+}
+
 void CheckSequence(const ImageSequence & sequence, std::size_t referenceFrame)
 {
   if (sequence.frames.empty())
@@ -270,29 +290,17 @@ DisplacementFieldSequence RegisterSequence(const ImageSequence & sequence, const
   {
     runRegistrations.push_back(registration.ForOneOfSeveralThreads(threadsPerRun));
   }
-  std::vector<std::future<void>> runsDone; // their destructors wait, should starting a later run throw
-  for (std::size_t run = 0; run < runs; ++run)
-  {
-    runsDone.push_back(std::async(std::launch::async, [&, run] {
-      try
-      {
-        registerRun(runRegistrations[run], run);
-      }
-      catch (...)
-      {
-        failed = true; // the other runs stop after their current frame
-        throw;
-      }
-    }));
-  }
-  for (auto & run : runsDone)
-  {
-    run.wait();
-  }
-  for (auto & run : runsDone)
-  {
-    run.get(); // rethrows the first run's failure
-  }
+  RunConcurrently(runs, [&](std::size_t run) {
+    try
+    {
+      registerRun(runRegistrations[run], run);
+    }
+    catch (...)
+    {
+      failed = true; // the other runs stop after their current frame
+      throw;
+    }
+  });
   return result;
 }
 
@@ -336,24 +344,12 @@ ImageSequence WarpSequence(const ImageSequence & sequence, const DisplacementFie
   // Frames on ITK's threads, each frame in one piece: a frame is too small for its division to pay.
   const std::size_t threads = std::max<std::size_t>(1, itk::MultiThreaderBase::GetGlobalDefaultNumberOfThreads());
   const std::size_t runs = std::max<std::size_t>(1, std::min(threads, sequence.frames.size()));
-  std::vector<std::future<void>> runsDone;
-  for (std::size_t run = 0; run < runs; ++run)
-  {
-    runsDone.push_back(std::async(std::launch::async, [&, run] {
-      for (std::size_t i = run; i < sequence.frames.size(); i += runs)
-      {
-        result.frames[i] = WarpFrame(sequence.frames[i], fields.fields[i], 1);
-      }
-    }));
-  }
-  for (auto & run : runsDone)
-  {
-    run.wait();
-  }
-  for (auto & run : runsDone)
-  {
-    run.get();
-  }
+  RunConcurrently(runs, [&](std::size_t run) {
+    for (std::size_t i = run; i < sequence.frames.size(); i += runs)
+    {
+      result.frames[i] = WarpFrame(sequence.frames[i], fields.fields[i], 1);
+    }
+  });
   return result;
 }
 
