@@ -99,6 +99,14 @@
       <element>fast</element>
       <element>ultrafast</element>
     </string-enumeration>
+    <double>
+      <name>networkScale</name>
+      <label>Network scale</label>
+      <description><![CDATA[The fraction of the frames' resolution at which the networks run; their fields are interpolated back before the refinement. 0 (the default) is the pipeline's choice (uraft::DefaultNetworkScale): one half with a refinement, 1 with --fieldRefinement none.]]></description>
+      <longflag>networkScale</longflag>
+      <default>0</default>
+      <constraints><minimum>0</minimum><maximum>1</maximum><step>0.05</step></constraints>
+    </double>
     <integer>
       <name>threads</name>
       <label>Threads</label>

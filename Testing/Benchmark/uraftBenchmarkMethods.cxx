@@ -98,6 +98,7 @@ public:
                                " network, not a " + ToString(variant) + " one");
     }
     m_Estimator.SetPrecision(settings.precision);
+    m_Estimator.SetNetworkScale(settings.networkScale);
     SetNumberOfThreads(settings.threads);
   }
 

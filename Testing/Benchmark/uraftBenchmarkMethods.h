@@ -33,6 +33,7 @@ struct MethodSettings
   unsigned warmStartIterations = 1; ///< U-RAFT iterations from a warm start when `iterations` is 0 (as the pipeline)
   FieldRefinementParameters fieldRefinement; ///< of U-RAFT's fields, as the pipeline
   InferencePrecision precision = InferencePrecision::Auto; ///< of the U-RAFT networks
+  double networkScale = 1.0;                               ///< of the U-RAFT networks (FlowEstimator::SetNetworkScale)
   std::string device = "cpu";                              ///< where the U-RAFT networks run (uraft::ParseDevice)
   int threads = 2;
   std::filesystem::path scratchDirectory; ///< for elastix's files

@@ -134,6 +134,7 @@ public:
       filter->SetZeroMotionCalibration(m_Parameters.zeroMotionCalibration);
       filter->SetFieldRefinementParameters(m_Parameters.fieldRefinement);
       filter->SetPrecision(m_Parameters.precision);
+      filter->SetNetworkScale(m_Parameters.networkScale);
       filter->SetNumberOfThreads(m_Threads);
       filter->Update();
       DisplacementFieldType::Pointer field = filter->GetOutput();

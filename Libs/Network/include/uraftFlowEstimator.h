@@ -6,6 +6,8 @@
 
 #include <torch/torch.h>
 
+#include <array>
+
 namespace uraft
 {
 
@@ -44,6 +46,11 @@ public:
    *  refinement per reference and iteration count. On by default. */
   void SetZeroMotionCalibration(bool calibrate) { m_ZeroMotionCalibration = calibrate; }
   bool GetZeroMotionCalibration() const { return m_ZeroMotionCalibration; }
+  /** The network sees the images resampled by this factor (0 < scale <= 1; 1 by default), never below
+   *  MinimumSize, and its field is interpolated back onto the images' grid. The network's work shrinks with the
+   *  square of the scale; the detail it cannot see is for a full-resolution refinement (uraft::RefineFlow). */
+  void SetNetworkScale(double scale);
+  double GetNetworkScale() const { return m_NetworkScale; }
   /** See InferencePrecision; BFloat16 needs the CPU device. Auto by default. */
   void SetPrecision(InferencePrecision precision);
   InferencePrecision GetPrecision() const { return m_Precision; }
@@ -67,6 +74,8 @@ public:
 private:
   torch::Tensor Prepare(const torch::Tensor & image, Padding & padding) const;
   torch::Tensor PrepareFlow(const torch::Tensor & flow) const;
+  /** Height and width of what the network sees of an image of this size (see SetNetworkScale). */
+  std::array<int64_t, 2> NetworkSize(int64_t height, int64_t width) const;
   void CheckMemory(int64_t height, int64_t width) const;
   int EffectiveIterations() const { return m_Iterations > 0 ? m_Iterations : m_Model.metadata.iterations; }
 
@@ -81,6 +90,7 @@ private:
   std::vector<int64_t> m_ReferenceSize;
   torch::Tensor m_ReferenceImage; ///< the encoded reference as given (float), to recognise it again
   InferencePrecision m_Precision = InferencePrecision::Auto;
+  double m_NetworkScale = 1.0;
   bool m_ZeroMotionCalibration = true;
   torch::Tensor m_ZeroMotionResponse; ///< padded flow of the reference to itself, for the settings below
   int m_ZeroMotionIterations = 0;

@@ -28,6 +28,14 @@ struct Padding
 torch::Tensor PadToMultiple(const torch::Tensor & images, int64_t multiple, Padding & padding);
 torch::Tensor Unpad(const torch::Tensor & images, const Padding & padding);
 
+/** Bilinear resampling of (N, C, H, W) images to height x width with pixel centres aligned (the corners of the
+ *  first and last pixels coincide), antialiased when it shrinks. */
+torch::Tensor ResizeImages(const torch::Tensor & images, int64_t height, int64_t width);
+
+/** Resamples (N, 2, H, W) flows in pixels (x then y) to height x width as ResizeImages does and rescales their
+ *  vectors to the new pixel size, so that they describe the same motion on the new grid. */
+torch::Tensor ResizeFlows(const torch::Tensor & flows, int64_t height, int64_t width);
+
 } // namespace uraft
 
 #endif

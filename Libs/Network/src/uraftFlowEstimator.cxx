@@ -5,6 +5,7 @@
 #include <ATen/autocast_mode.h>
 
 #include <algorithm>
+#include <cmath>
 #include <stdexcept>
 #include <thread>
 
@@ -120,6 +121,33 @@ FlowEstimator::SetPrecision(InferencePrecision precision)
   }
 }
 
+void
+FlowEstimator::SetNetworkScale(double scale)
+{
+  if (!(scale > 0.0 && scale <= 1.0))
+  {
+    throw std::runtime_error("the network scale must lie in (0, 1], not " + std::to_string(scale));
+  }
+  if (scale != m_NetworkScale)
+  {
+    m_NetworkScale = scale;
+    if (m_ReferenceImage.defined())
+    {
+      SetReference(m_ReferenceImage); // encoded and calibrated at the new scale
+    }
+  }
+}
+
+std::array<int64_t, 2>
+FlowEstimator::NetworkSize(int64_t height, int64_t width) const
+{
+  auto scaled = [this](int64_t length) {
+    const auto rounded = static_cast<int64_t>(std::llround(static_cast<double>(length) * m_NetworkScale));
+    return std::min(length, std::max(MinimumSize, rounded));
+  };
+  return { scaled(height), scaled(width) };
+}
+
 bool
 FlowEstimator::UsesBFloat16() const
 {
@@ -133,9 +161,11 @@ FlowEstimator::UsesBFloat16() const
 double
 FlowEstimator::CorrelationMemoryBytes(int64_t height, int64_t width) const
 {
-  // The network's grid: padded to a multiple of 8 and to at least 64 pixels (see Prepare), at 1/8 resolution.
-  const auto featureHeight = std::max<int64_t>(64, (height + 7) / 8 * 8) / 8;
-  const auto featureWidth = std::max<int64_t>(64, (width + 7) / 8 * 8) / 8;
+  // The network's grid: scaled, padded to a multiple of 8 and to at least 64 pixels (see Prepare), at 1/8
+  // resolution.
+  const auto size = NetworkSize(height, width);
+  const auto featureHeight = std::max<int64_t>(64, (size[0] + 7) / 8 * 8) / 8;
+  const auto featureWidth = std::max<int64_t>(64, (size[1] + 7) / 8 * 8) / 8;
   const auto & configuration = m_Model.network->Configuration();
   if (UsesOnDemandCorrelation(GetCorrelationMode(), featureHeight, featureWidth, EffectiveIterations()))
   {
@@ -174,11 +204,12 @@ FlowEstimator::Prepare(const torch::Tensor & image, Padding & padding) const
     throw std::runtime_error("images must be at least " + std::to_string(MinimumSize) + "x" +
                              std::to_string(MinimumSize) + " pixels");
   }
-  auto batch = image.to(torch::kFloat).unsqueeze(0).unsqueeze(0);
+  const auto size = NetworkSize(image.size(0), image.size(1));
+  auto batch = ResizeImages(image.to(torch::kFloat).unsqueeze(0).unsqueeze(0), size[0], size[1]);
   batch = NormalizeIntensity(batch, m_Model.metadata.normalization);
   // The 4-level pyramid needs at least 64 pixels; pad to that and to a multiple of 8.
-  padding.bottom = std::max<int64_t>(64, (image.size(0) + 7) / 8 * 8) - image.size(0);
-  padding.right = std::max<int64_t>(64, (image.size(1) + 7) / 8 * 8) - image.size(1);
+  padding.bottom = std::max<int64_t>(64, (size[0] + 7) / 8 * 8) - size[0];
+  padding.right = std::max<int64_t>(64, (size[1] + 7) / 8 * 8) - size[1];
   if (padding.bottom > 0 || padding.right > 0)
   {
     batch = F::pad(batch, F::PadFuncOptions({ 0, padding.right, 0, padding.bottom }).mode(torch::kReplicate));
@@ -194,7 +225,12 @@ FlowEstimator::PrepareFlow(const torch::Tensor & flow) const
   {
     return {};
   }
-  auto batch = flow.to(torch::kFloat).unsqueeze(0);
+  if (flow.dim() != 3 || flow.size(0) != 2 || flow.size(1) != m_ReferenceSize[0] || flow.size(2) != m_ReferenceSize[1])
+  {
+    throw std::runtime_error("the initial flow must be (2, H, W) with the fixed image's size");
+  }
+  const auto size = NetworkSize(m_ReferenceSize[0], m_ReferenceSize[1]);
+  auto batch = ResizeFlows(flow.to(torch::kFloat).unsqueeze(0), size[0], size[1]);
   if (m_ReferencePadding.bottom > 0 || m_ReferencePadding.right > 0)
   {
     batch = F::pad(batch,
@@ -264,7 +300,7 @@ FlowEstimator::EstimateToReference(const torch::Tensor & moving, const torch::Te
     }
     padded = padded - m_ZeroMotionResponse;
   }
-  auto flow = Unpad(padded, m_ReferencePadding).squeeze(0);
+  auto flow = ResizeFlows(Unpad(padded, m_ReferencePadding), m_ReferenceSize[0], m_ReferenceSize[1]).squeeze(0);
   return flow.to(torch::kCPU).contiguous();
 }
 

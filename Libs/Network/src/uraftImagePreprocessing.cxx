@@ -80,4 +80,36 @@ Unpad(const torch::Tensor & images, const Padding & padding)
   return images.slice(2, 0, images.size(2) - padding.bottom).slice(3, 0, images.size(3) - padding.right);
 }
 
+torch::Tensor
+ResizeImages(const torch::Tensor & images, int64_t height, int64_t width)
+{
+  TORCH_CHECK(images.dim() == 4, "expected (N, C, H, W) images");
+  if (images.size(2) == height && images.size(3) == width)
+  {
+    return images;
+  }
+  const bool shrinks = height < images.size(2) || width < images.size(3);
+  return torch::nn::functional::interpolate(images,
+                                            torch::nn::functional::InterpolateFuncOptions()
+                                              .size(std::vector<int64_t>{ height, width })
+                                              .mode(torch::kBilinear)
+                                              .align_corners(false)
+                                              .antialias(shrinks));
+}
+
+torch::Tensor
+ResizeFlows(const torch::Tensor & flows, int64_t height, int64_t width)
+{
+  TORCH_CHECK(flows.dim() == 4 && flows.size(1) == 2, "expected (N, 2, H, W) flows");
+  if (flows.size(2) == height && flows.size(3) == width)
+  {
+    return flows;
+  }
+  const auto factors = torch::tensor({ static_cast<double>(width) / static_cast<double>(flows.size(3)),
+                                       static_cast<double>(height) / static_cast<double>(flows.size(2)) },
+                                     flows.options())
+                         .view({ 1, 2, 1, 1 });
+  return ResizeImages(flows, height, width) * factors;
+}
+
 } // namespace uraft

@@ -1,6 +1,9 @@
 #include "uraftFlowEstimator.h"
 
+#include "uraftImagePreprocessing.h"
+
 #include <ATen/autocast_mode.h>
+#include <limits>
 #include <gtest/gtest.h>
 
 using namespace uraft;
@@ -171,4 +174,40 @@ TEST(FlowEstimator, ChangingThePrecisionEncodesTheReferenceAgain)
   switched.SetPrecision(InferencePrecision::BFloat16);
   direct.SetReference(reference);
   EXPECT_TRUE(torch::allclose(switched.EstimateToReference(frame), direct.EstimateToReference(frame), 1e-5, 1e-5));
+}
+
+TEST(FlowEstimator, AtANetworkScaleTheNetworkSeesResampledImagesAndItsFieldComesBack)
+{
+  FlowEstimator estimator(UntrainedModel());
+  EXPECT_EQ(estimator.GetNetworkScale(), 1.0);
+  torch::manual_seed(3);
+  const auto fixed = torch::rand({ 96, 128 }) * 255;
+  const auto moving = torch::rand({ 96, 128 }) * 255;
+  const auto initial = torch::rand({ 2, 96, 128 }) * 4 - 2;
+  const auto full = estimator.Estimate(fixed, moving, initial);
+  estimator.SetCorrelationMode(CorrelationMode::AllPairs); // (H W)^2: a sixteenth at half scale
+  const double fullMemory = estimator.CorrelationMemoryBytes(1024, 1024);
+  estimator.SetNetworkScale(0.5);
+  const auto half = estimator.Estimate(fixed, moving, initial);
+  ASSERT_EQ(half.sizes(), full.sizes());
+  EXPECT_FALSE(torch::allclose(half, full, 1e-3, 1e-3));
+  EXPECT_NEAR(estimator.CorrelationMemoryBytes(1024, 1024), fullMemory / 16.0, 0.01 * fullMemory);
+  estimator.SetCorrelationMode(CorrelationMode::Auto);
+
+  // The same network given the half-size images and initial flow, its field taken back to the full grid.
+  FlowEstimator onHalfImages(UntrainedModel());
+  auto shrink = [](const torch::Tensor & image) { return ResizeImages(image.unsqueeze(0).unsqueeze(0), 48, 64)[0][0]; };
+  const auto small = onHalfImages.Estimate(shrink(fixed), shrink(moving), ResizeFlows(initial.unsqueeze(0), 48, 64)[0]);
+  EXPECT_TRUE(torch::allclose(half, ResizeFlows(small.unsqueeze(0), 96, 128)[0], 1e-4, 1e-4));
+
+  // A reference set before the scale changes is encoded again at the new scale.
+  estimator.SetReference(fixed);
+  estimator.SetNetworkScale(1.0);
+  EXPECT_TRUE(torch::allclose(estimator.EstimateToReference(moving, initial), full, 1e-5, 1e-5));
+
+  for (const double wrong : { 0.0, -0.5, 1.5, std::numeric_limits<double>::quiet_NaN() })
+  {
+    EXPECT_THROW(estimator.SetNetworkScale(wrong), std::runtime_error) << wrong;
+  }
+  EXPECT_THROW(estimator.EstimateToReference(moving, torch::zeros({ 2, 48, 64 })), std::runtime_error);
 }

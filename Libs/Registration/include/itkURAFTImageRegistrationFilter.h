@@ -24,7 +24,8 @@ namespace itk
  * grid (linear, zero outside). Any image of at least 16 x 16 pixels is accepted. An initial displacement field
  * (for example the previous frame's in a sequence) warm-starts the network's refinement. The network's field, which it
  * estimates at 1/8 resolution, is then refined at full resolution (SetFieldRefinement): by default by dense inverse
- * search started from it (uraft::FieldRefinement).
+ * search started from it (uraft::FieldRefinement). With a refinement the network by default sees the images at half
+ * resolution (SetNetworkScale), which the refinement makes up for.
  *
  * The network is given either as a model file (SetModelFileName; by default the model shipped with the project)
  * or as a shared uraft::FlowEstimator (SetFlowEstimator), which lets many filters of a sequence share one loaded
@@ -99,6 +100,11 @@ public:
     this->Modified();
   }
   const uraft::FieldRefinementParameters & GetFieldRefinementParameters() const { return m_FieldRefinementParameters; }
+  /** The fraction of the fixed image's resolution at which the network runs (uraft::FlowEstimator::SetNetworkScale,
+   *  in (0, 1]); its field is interpolated back before the refinement. 0 (the default) chooses
+   *  uraft::DefaultNetworkScale for the refinement set: one half with a refinement, full resolution without. */
+  itkSetMacro(NetworkScale, double);
+  itkGetConstMacro(NetworkScale, double);
   /** LibTorch intra-op threads; 0 uses every hardware thread. */
   itkSetMacro(NumberOfThreads, int);
   itkGetConstMacro(NumberOfThreads, int);
@@ -137,6 +143,7 @@ private:
   bool m_ZeroMotionCalibration{ true };
   uraft::InferencePrecision m_Precision{ uraft::InferencePrecision::Auto };
   uraft::FieldRefinementParameters m_FieldRefinementParameters;
+  double m_NetworkScale{ 0.0 };
   int m_NumberOfThreads{ 0 };
   std::string m_Device{ "cpu" };
   double m_MemoryBudget{ 4.0e9 };

@@ -183,6 +183,8 @@ URAFTImageRegistrationFilter<TFixedImage, TMovingImage, TDisplacementField>::Gen
   torch::Tensor flow;
   try
   {
+    estimator->SetNetworkScale(m_NetworkScale != 0.0 ? m_NetworkScale
+                                                     : uraft::DefaultNetworkScale(m_FieldRefinementParameters));
     flow = estimator->Estimate(uraft::ImageToTensor(fixed), uraft::ImageToTensor(moving), initialFlow);
   }
   catch (const std::exception & error)
@@ -224,6 +226,15 @@ URAFTImageRegistrationFilter<TFixedImage, TMovingImage, TDisplacementField>::Pri
   os << indent << "ZeroMotionCalibration: " << (m_ZeroMotionCalibration ? "On" : "Off") << std::endl;
   os << indent << "Precision: " << uraft::ToString(m_Precision) << std::endl;
   os << indent << "FieldRefinement: " << uraft::Describe(m_FieldRefinementParameters) << std::endl;
+  os << indent << "NetworkScale: ";
+  if (m_NetworkScale != 0.0)
+  {
+    os << m_NetworkScale << std::endl;
+  }
+  else
+  {
+    os << "automatic (" << uraft::DefaultNetworkScale(m_FieldRefinementParameters) << ")" << std::endl;
+  }
   os << indent << "NumberOfThreads: " << m_NumberOfThreads << std::endl;
   os << indent << "Device: " << m_Device << std::endl;
   os << indent << "MemoryBudget: " << m_MemoryBudget << std::endl;

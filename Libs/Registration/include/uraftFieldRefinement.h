@@ -51,6 +51,12 @@ DisplacementFieldType::Pointer RefineDisplacementField(const ImageType * fixed, 
                                                        const DisplacementFieldType * field,
                                                        const FieldRefinementParameters & parameters);
 
+/** The fraction of the images' resolution at which the network runs (FlowEstimator::SetNetworkScale) when none is
+ *  chosen: one half when a refinement at full resolution follows, which restores the detail (the benchmark's EPE
+ *  within 3 % of the network at full resolution for a third of its time, Docs/Results.md); full resolution for
+ *  the network alone. */
+double DefaultNetworkScale(const FieldRefinementParameters & parameters);
+
 /** One line describing the refinement and its settings, for PrintSelf and reports. */
 std::string Describe(const FieldRefinementParameters & parameters);
 

@@ -77,6 +77,12 @@ RefineDisplacementField(const ImageType * fixed, const ImageType * moving, const
   return FlowToDisplacementField(RefineFlow(fixed, moving, DisplacementFieldToFlow(field), parameters), field);
 }
 
+double
+DefaultNetworkScale(const FieldRefinementParameters & parameters)
+{
+  return parameters.method == FieldRefinement::None ? 1.0 : 0.5;
+}
+
 std::string
 Describe(const FieldRefinementParameters & parameters)
 {

@@ -137,6 +137,38 @@ TEST(URAFTImageRegistrationFilter, RefinesTheNetworksFieldByDenseInverseSearchBy
   }
 }
 
+TEST(URAFTImageRegistrationFilter, TheNetworkRunsAtHalfResolutionBeforeARefinementUnlessToldOtherwise)
+{
+  synthetic::Grid grid;
+  const auto fixed = synthetic::MakeSpeckleImage(grid);
+  const auto moving = synthetic::MakeSpeckleImage(grid, 8);
+  auto run = [&](FieldRefinement refinement, double scale) {
+    auto filter = FilterType::New();
+    filter->SetFixedImage(fixed);
+    filter->SetMovingImage(moving);
+    filter->SetModelFileName(UntrainedModelFile().string());
+    filter->SetFieldRefinement(refinement);
+    EXPECT_EQ(filter->GetNetworkScale(), 0.0);
+    filter->SetNetworkScale(scale);
+    filter->Update();
+    std::ostringstream description;
+    filter->Print(description);
+    EXPECT_NE(description.str().find(scale == 0.0 ? "NetworkScale: automatic" : "NetworkScale: 0.75"),
+              std::string::npos);
+    return filter->GetFlowEstimator()->GetNetworkScale();
+  };
+  EXPECT_EQ(run(FieldRefinement::DenseInverseSearch, 0.0), 0.5);
+  EXPECT_EQ(run(FieldRefinement::None, 0.0), 1.0);
+  EXPECT_EQ(run(FieldRefinement::None, 0.75), 0.75);
+
+  auto wrong = FilterType::New();
+  wrong->SetFixedImage(fixed);
+  wrong->SetMovingImage(moving);
+  wrong->SetModelFileName(UntrainedModelFile().string());
+  wrong->SetNetworkScale(1.5);
+  EXPECT_THROW(wrong->Update(), itk::ExceptionObject);
+}
+
 TEST(URAFTImageRegistrationFilter, ConvertsPixelsToMillimetresWithDirection)
 {
   synthetic::Grid grid;

@@ -109,6 +109,7 @@ CompensationParameters Parameters(const cli::Arguments & a)
   p.zeroMotionCalibration = !a.GetBool("skipZeroMotionCalibration");
   p.fieldRefinement = ParseFieldRefinementParameters(a.GetString("fieldRefinement"), a.GetString("disPreset"));
   p.precision = ParseInferencePrecision(a.GetString("precision"));
+  p.networkScale = a.GetDouble("networkScale");
   if (a.HasValue("trackPoint"))
   {
     const std::vector<double> point = a.GetDoubleVector("trackPoint");

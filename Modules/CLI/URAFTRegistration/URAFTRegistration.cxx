@@ -59,6 +59,7 @@ DisplacementFieldType::Pointer RegisterWithURAFT(const cli::Arguments & a, const
   filter->SetFieldRefinementParameters(
     ParseFieldRefinementParameters(a.GetString("fieldRefinement"), a.GetString("disPreset")));
   filter->SetPrecision(ParseInferencePrecision(a.GetString("precision")));
+  filter->SetNetworkScale(a.GetDouble("networkScale"));
   filter->SetNumberOfThreads(a.GetInt("threads"));
   filter->SetDevice(a.GetString("device"));
   filter->AddObserver(itk::ProgressEvent(), observer);

@@ -167,6 +167,18 @@
         <step>1</step>
       </constraints>
     </integer>
+    <double>
+      <name>networkScale</name>
+      <label>Network scale</label>
+      <description><![CDATA[uraft: the fraction of the images' resolution at which the network runs; its field is interpolated back and refined at full resolution. 0 (the default) is one half with a refinement (on the benchmark 0.87 against 0.85 px at full resolution, for a third of the network's time) and full resolution with --fieldRefinement none.]]></description>
+      <longflag>networkScale</longflag>
+      <default>0</default>
+      <constraints>
+        <minimum>0</minimum>
+        <maximum>1</maximum>
+        <step>0.05</step>
+      </constraints>
+    </double>
     <string-enumeration>
       <name>precision</name>
       <label>Precision</label>
