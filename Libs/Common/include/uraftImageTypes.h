@@ -25,6 +25,9 @@ struct ImageSequence
 {
   std::vector<ImageType::Pointer> frames;
   std::vector<double> timestamps;
+  /** The frames are the gray levels of 8-bit unsigned pixels (ReadSequence sets it from the file), so that what is
+   *  derived from them can be written back as such (WriteSequence's asUInt8). */
+  bool fromUInt8 = false;
 
   /** Frames per second from the median interval between time stamps. */
   double FrameRate() const;

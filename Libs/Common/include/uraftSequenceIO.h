@@ -17,8 +17,11 @@ namespace uraft
 ImageSequence ReadSequence(const std::filesystem::path & path, double frameRate = 0.0, unsigned minimumFrames = 1);
 
 /** Writes a sequence PLUS-style: one 3-D image (third axis = frame, third spacing = mean frame interval) with
- *  `Seq_FrameNNNN_Timestamp` lines for MetaImage. `.mha/.nrrd` keep float pixels unless `asUInt8`. Atomic. */
-void WriteSequence(const ImageSequence & sequence, const std::filesystem::path & path, bool asUInt8 = false);
+ *  `Seq_FrameNNNN_Timestamp` lines for MetaImage. `.mha/.nrrd` keep float pixels unless `asUInt8` (gray levels
+ *  rounded and clamped to 0-255, zlib-compressed with `compress`; speckle gains a fifth for twice the writing
+ *  time). Atomic. */
+void WriteSequence(const ImageSequence & sequence, const std::filesystem::path & path, bool asUInt8 = false,
+                   bool compress = true);
 
 /** Displacement fields of a sequence as one 3-D image (x, y, frame) of 2-D vectors in mm, with time stamps. */
 void WriteDisplacementFieldSequence(const DisplacementFieldSequence & sequence, const std::filesystem::path & path);

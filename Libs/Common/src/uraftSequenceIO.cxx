@@ -11,6 +11,7 @@
 #include "itkImageSeriesReader.h"
 #include "itkJoinSeriesImageFilter.h"
 #include "itkMetaDataObject.h"
+#include "itkUnaryGeneratorImageFilter.h"
 #include "itkVectorImage.h"
 
 #include <opencv2/core.hpp>
@@ -226,6 +227,18 @@ WriteAtomically(const TImage * image, const std::filesystem::path & path, bool c
     throw std::runtime_error("cannot write " + path.string() + ": " + error.GetDescription());
   }
   output.Commit();
+}
+
+/** The file as a 3-D image of this pixel type, through an ImageIO that has read its header. */
+template <typename TImage3>
+typename TImage3::Pointer
+ReadImage(const std::filesystem::path & path, itk::ImageIOBase * io)
+{
+  auto reader = itk::ImageFileReader<TImage3>::New();
+  reader->SetImageIO(io);
+  reader->SetFileName(path.string());
+  reader->Update();
+  return reader->GetOutput();
 }
 
 /** PLUS `.igs.nrrd` files mark the frame axis as a `list` kind, which ITK reads as the pixel components of a 2-D
@@ -562,6 +575,36 @@ ReadDicomFolder(const std::filesystem::path & folder, std::vector<double> & time
   return image;
 }
 
+/** The frames of a 3-D image of any scalar pixel type as float frames (see UnstackFrames), one copy each. */
+template <typename TImage3>
+ImageSequence
+UnstackAsFloat(const TImage3 * image, const std::vector<double> & timestamps)
+{
+  if (!image)
+  {
+    throw std::invalid_argument("UnstackFrames: no image");
+  }
+  const auto size = image->GetBufferedRegion().GetSize();
+  const std::size_t frames = size[2];
+  if (!timestamps.empty() && timestamps.size() != frames)
+  {
+    throw std::invalid_argument("UnstackFrames: " + std::to_string(frames) + " frames but " +
+                                std::to_string(timestamps.size()) + " time stamps");
+  }
+  ImageSequence sequence;
+  const std::size_t pixels = size[0] * size[1];
+  for (std::size_t k = 0; k < frames; ++k)
+  {
+    auto frame = MakeFrame<ImageType>(image);
+    const auto * first = image->GetBufferPointer() + k * pixels;
+    std::copy(first, first + pixels, frame->GetBufferPointer());
+    sequence.frames.push_back(frame);
+    sequence.timestamps.push_back(timestamps.empty() ? static_cast<double>(k) * image->GetSpacing()[2]
+                                                     : timestamps[k]);
+  }
+  return sequence;
+}
+
 } // namespace
 
 SequenceImageType::Pointer
@@ -584,28 +627,7 @@ StackFrames(const ImageSequence & sequence)
 ImageSequence
 UnstackFrames(const SequenceImageType * image, const std::vector<double> & timestamps)
 {
-  if (!image)
-  {
-    throw std::invalid_argument("UnstackFrames: no image");
-  }
-  const auto size = image->GetBufferedRegion().GetSize();
-  const std::size_t frames = size[2];
-  if (!timestamps.empty() && timestamps.size() != frames)
-  {
-    throw std::invalid_argument("UnstackFrames: " + std::to_string(frames) + " frames but " +
-                                std::to_string(timestamps.size()) + " time stamps");
-  }
-  ImageSequence sequence;
-  const std::size_t pixels = size[0] * size[1];
-  for (std::size_t k = 0; k < frames; ++k)
-  {
-    auto frame = MakeFrame<ImageType>(image);
-    std::memcpy(frame->GetBufferPointer(), image->GetBufferPointer() + k * pixels, pixels * sizeof(float));
-    sequence.frames.push_back(frame);
-    sequence.timestamps.push_back(timestamps.empty() ? static_cast<double>(k) * image->GetSpacing()[2]
-                                                     : timestamps[k]);
-  }
-  return sequence;
+  return UnstackAsFloat(image, timestamps);
 }
 
 ImageSequence
@@ -627,6 +649,7 @@ ReadSequence(const std::filesystem::path & path, double frameRate, unsigned mini
   else if (IsVideo(path))
   {
     sequence = ReadVideo(path);
+    sequence.fromUInt8 = true; // decoded to 8-bit gray levels
   }
   else
   {
@@ -637,6 +660,7 @@ ReadSequence(const std::filesystem::path & path, double frameRate, unsigned mini
       throw std::runtime_error("cannot read " + path.string() + ": unknown image format");
     }
     SequenceImageType::Pointer image;
+    UInt8SequenceImageType::Pointer bytes; // 8-bit files are read as such and converted frame by frame
     const bool dicom = dynamic_cast<itk::GDCMImageIO *>(io.GetPointer()) != nullptr;
     try
     {
@@ -657,20 +681,21 @@ ReadSequence(const std::filesystem::path & path, double frameRate, unsigned mini
       {
         image = ReadListAxisSequence(path, io);
       }
+      else if (io->GetComponentType() == itk::IOComponentEnum::UCHAR && io->GetNumberOfComponents() == 1)
+      {
+        bytes = ReadImage<UInt8SequenceImageType>(path, io);
+      }
       else
       {
-        auto reader = itk::ImageFileReader<SequenceImageType>::New();
-        reader->SetImageIO(io);
-        reader->SetFileName(path.string());
-        reader->Update();
-        image = reader->GetOutput();
+        image = ReadImage<SequenceImageType>(path, io);
       }
     }
     catch (const itk::ExceptionObject & error)
     {
       throw std::runtime_error("cannot read " + path.string() + ": " + console.Reason(error.GetDescription()));
     }
-    const std::size_t frames = image->GetLargestPossibleRegion().GetSize()[2];
+    const std::size_t frames =
+      (image ? image->GetLargestPossibleRegion() : bytes->GetLargestPossibleRegion()).GetSize()[2];
     std::vector<double> timestamps = TimestampsFromDictionary(io->GetMetaDataDictionary(), frames);
     if (dicom)
     {
@@ -680,7 +705,9 @@ ReadSequence(const std::filesystem::path & path, double frameRate, unsigned mini
     {
       timestamps = TimestampsFromFrameTime(io->GetMetaDataDictionary(), frames);
     }
-    sequence = UnstackFrames(image, timestamps);
+    sequence = image ? UnstackFrames(image, timestamps) : UnstackAsFloat(bytes.GetPointer(), timestamps);
+    sequence.fromUInt8 =
+      io->GetComponentType() == itk::IOComponentEnum::UCHAR && io->GetNumberOfComponents() == 1;
   }
   if (sequence.frames.size() < minimumFrames || sequence.frames.empty())
   {
@@ -699,7 +726,7 @@ ReadSequence(const std::filesystem::path & path, double frameRate, unsigned mini
 }
 
 void
-WriteSequence(const ImageSequence & sequence, const std::filesystem::path & path, bool asUInt8)
+WriteSequence(const ImageSequence & sequence, const std::filesystem::path & path, bool asUInt8, bool compress)
 {
   CheckFramesAgree(sequence);
   if (IsVideo(path))
@@ -721,39 +748,31 @@ WriteSequence(const ImageSequence & sequence, const std::filesystem::path & path
     AddTimestamps(dictionary, timestamps);
     itk::EncapsulateMetaData<std::string>(dictionary, "UltrasoundImageOrientation", "MF");
   }
+  // Joined a few frames at a time as the writer streams them (formats that can), not copied into one volume first.
+  auto join = itk::JoinSeriesImageFilter<ImageType, SequenceImageType>::New();
+  for (std::size_t k = 0; k < sequence.frames.size(); ++k)
+  {
+    join->SetInput(static_cast<unsigned>(k), sequence.frames[k]);
+  }
+  join->SetSpacing(MeanInterval(timestamps));
+  join->SetOrigin(0.0);
+  const auto divisions = static_cast<unsigned>(std::max<std::size_t>(1, sequence.frames.size() / 16));
   if (asUInt8)
   {
-    SequenceImageType::Pointer stack = StackFrames(ImageSequence{ sequence.frames, timestamps });
-    auto bytes = UInt8SequenceImageType::New();
-    bytes->CopyInformation(stack);
-    bytes->SetRegions(stack->GetLargestPossibleRegion());
-    bytes->Allocate();
-    const float * in = stack->GetBufferPointer();
-    unsigned char * out = bytes->GetBufferPointer();
-    const std::size_t count = stack->GetLargestPossibleRegion().GetNumberOfPixels();
-    for (std::size_t i = 0; i < count; ++i)
-    {
-      const float value = std::isfinite(in[i]) ? in[i] : 0.0f;
-      out[i] = static_cast<unsigned char>(std::clamp(std::lround(value), 0L, 255L));
-    }
-    bytes->SetMetaDataDictionary(dictionary);
-    WriteAtomically(bytes.GetPointer(), path, true);
+    auto toBytes = itk::UnaryGeneratorImageFilter<SequenceImageType, UInt8SequenceImageType>::New();
+    toBytes->SetInput(join->GetOutput());
+    toBytes->SetFunctor([](float value) {
+      return static_cast<unsigned char>(std::isfinite(value) ? std::clamp(std::lround(value), 0L, 255L) : 0L);
+    });
+    toBytes->UpdateOutputInformation();
+    toBytes->GetOutput()->SetMetaDataDictionary(dictionary);
+    WriteAtomically(toBytes->GetOutput(), path, compress, divisions);
   }
   else
   {
-    // Joined a few frames at a time as the writer streams them (formats that can), not copied into one volume first.
-    auto join = itk::JoinSeriesImageFilter<ImageType, SequenceImageType>::New();
-    for (std::size_t k = 0; k < sequence.frames.size(); ++k)
-    {
-      join->SetInput(static_cast<unsigned>(k), sequence.frames[k]);
-    }
-    join->SetSpacing(MeanInterval(timestamps));
-    join->SetOrigin(0.0);
     join->UpdateOutputInformation();
-    SequenceImageType * stack = join->GetOutput();
-    stack->SetMetaDataDictionary(dictionary);
-    const auto divisions = static_cast<unsigned>(std::max<std::size_t>(1, sequence.frames.size() / 16));
-    WriteAtomically(stack, path, false, divisions);
+    join->GetOutput()->SetMetaDataDictionary(dictionary);
+    WriteAtomically(join->GetOutput(), path, false, divisions);
   }
 }
 

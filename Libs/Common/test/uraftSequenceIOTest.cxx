@@ -102,6 +102,7 @@ TEST_F(SequenceIOTest, MetaImageRoundTripKeepsGeometryValuesAndTimestamps)
   const auto read = uraft::ReadSequence(path);
   ASSERT_EQ(read.frames.size(), 3u);
   ASSERT_EQ(read.timestamps.size(), 3u);
+  EXPECT_FALSE(read.fromUInt8);
   for (std::size_t k = 0; k < 3; ++k)
   {
     EXPECT_EQ(read.timestamps[k], sequence.timestamps[k]) << "frame " << k;
@@ -132,6 +133,7 @@ TEST_F(SequenceIOTest, UInt8RoundTripRoundsAndClamps)
   EXPECT_NE(text.find("ElementType = MET_UCHAR"), std::string::npos);
   const auto read = uraft::ReadSequence(path);
   ASSERT_EQ(read.frames.size(), 3u);
+  EXPECT_TRUE(read.fromUInt8); // read as bytes, converted frame by frame
   EXPECT_EQ(read.frames[0]->GetBufferPointer()[0], 0.0f);
   EXPECT_EQ(read.frames[0]->GetBufferPointer()[1], 255.0f);
   EXPECT_EQ(read.frames[0]->GetBufferPointer()[2], 42.0f);

@@ -197,7 +197,8 @@ int main(int argc, char * argv[])
 
     if (a.HasValue("outputSequence"))
     {
-      WriteSequence(result.compensated, a.GetString("outputSequence"));
+      // Uncompressed: the speckle of a scanner's frames gains a fifth at twice the writing time.
+      WriteSequence(result.compensated, a.GetString("outputSequence"), sequence.fromUInt8, /*compress=*/false);
     }
     if (a.HasValue("outputDisplacementFieldSequence"))
     {

@@ -22,7 +22,7 @@
     <file fileExtensions=".igs.mha,.igs.nrrd,.mha,.nrrd">
       <name>outputSequence</name>
       <label>Compensated sequence</label>
-      <description><![CDATA[Every frame warped onto the reference frame: same grid, same time stamps, float pixels.]]></description>
+      <description><![CDATA[Every frame warped onto the reference frame: same grid, same time stamps; 8-bit pixels (rounded) when the input sequence's are, float pixels otherwise.]]></description>
       <channel>output</channel>
       <longflag>outputSequence</longflag>
     </file>

@@ -113,8 +113,9 @@ protected:
     }
   }
 
-  /** A tiny breathing lung sequence at 8 frames per second, written PLUS-style with time stamps. */
-  RespiratorySimulation Simulate(unsigned frames, const std::string & name = "input.igs.mha") const
+  /** A tiny breathing lung sequence at 8 frames per second, written PLUS-style with time stamps (float pixels,
+   *  or the 8-bit gray levels of a scanner's recording). */
+  RespiratorySimulation Simulate(unsigned frames, const std::string & name = "input.igs.mha", bool asUInt8 = false) const
   {
     RespiratorySimulationParameters p;
     p.width = 48;
@@ -131,7 +132,7 @@ protected:
     p.startPhase = 0.0;
     p.seed = 17;
     RespiratorySimulation simulation = SimulateRespiratoryUltrasound(p);
-    WriteSequence(simulation.sequence, m_Folder / name);
+    WriteSequence(simulation.sequence, m_Folder / name, asUInt8);
     return simulation;
   }
 
@@ -197,6 +198,7 @@ TEST_F(RespiratoryMotionCompensationCLI, EndToEndWritesEveryOutput)
   // The compensated sequence: same frames, grid and time stamps.
   const ImageSequence compensated = ReadSequence(Path("compensated.igs.mha"));
   ASSERT_EQ(compensated.frames.size(), 40u);
+  EXPECT_FALSE(compensated.fromUInt8); // float input, float output
   const auto & input = simulation.sequence;
   for (std::size_t i = 0; i < 40; i += 13)
   {
@@ -288,6 +290,24 @@ TEST_F(RespiratoryMotionCompensationCLI, PlainVolumeWithFrameRateReferenceAndTra
   EXPECT_EQ(std::stod(Split(table[6])[2]), 0.0); // the reference frame 5 does not move
   EXPECT_EQ(Split(table[2])[3], "");            // no residual without the residual registration
   EXPECT_EQ(ReturnParameters(Path("return.txt")).at("reductionPercent"), 0.0);
+}
+
+TEST_F(RespiratoryMotionCompensationCLI, AnEightBitSequenceIsCompensatedIntoAnEightBitOne)
+{
+  Simulate(6, "bytes.igs.mha", true);
+  const Result r = Run({ "--inputSequence", Path("bytes.igs.mha"), "--registrationMethod", "demons", "--skipResidual",
+                         "--outputSequence", Path("compensated.igs.mha") });
+  ASSERT_EQ(r.exitCode, 0) << r.err;
+  EXPECT_NE(Read(Path("compensated.igs.mha")).find("ElementType = MET_UCHAR"), std::string::npos);
+  const ImageSequence input = ReadSequence(Path("bytes.igs.mha"));
+  const ImageSequence compensated = ReadSequence(Path("compensated.igs.mha"));
+  ASSERT_EQ(compensated.frames.size(), 6u);
+  EXPECT_TRUE(compensated.fromUInt8);
+  // The reference frame is not moved: its gray levels come back exactly.
+  const std::size_t pixels = input.frames[0]->GetLargestPossibleRegion().GetNumberOfPixels();
+  EXPECT_TRUE(std::equal(input.frames[0]->GetBufferPointer(), input.frames[0]->GetBufferPointer() + pixels,
+                         compensated.frames[0]->GetBufferPointer()));
+  EXPECT_EQ(compensated.timestamps, input.timestamps);
 }
 
 TEST_F(RespiratoryMotionCompensationCLI, OneFrameSequenceFailsCleanly)
