@@ -53,8 +53,8 @@ DisplacementFieldType::Pointer RefineDisplacementField(const ImageType * fixed, 
 
 /** The fraction of the images' resolution at which the network runs (FlowEstimator::SetNetworkScale) when none is
  *  chosen: one half when a refinement at full resolution follows, which restores the detail (the benchmark's EPE
- *  within 3 % of the network at full resolution for a third of its time, Docs/Results.md); full resolution for
- *  the network alone. */
+ *  within 3 % of the network's at full resolution in about half the time per frame, Docs/Results.md); full
+ *  resolution for the network alone. */
 double DefaultNetworkScale(const FieldRefinementParameters & parameters);
 
 /** One line describing the refinement and its settings, for PrintSelf and reports. */
