@@ -175,6 +175,31 @@ WholeFrame(benchmark::State & state)
   state.counters["frames/s"] = benchmark::Counter(static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
 }
 
+/** The pipeline's frame at range(0) pixels: WholeFrame's warm-started single iteration (automatic correlation mode
+ *  and precision) with the network seeing the images at range(1) percent of their resolution
+ *  (FlowEstimator::SetNetworkScale; the pipeline's default is 50 before its refinement, not timed here). */
+void
+WholeFrameAtNetworkScale(benchmark::State & state)
+{
+  Setup();
+  const auto size = state.range(0);
+  Model model;
+  model.network = RAFT(SmallConfiguration());
+  model.metadata.iterations = 1;
+  FlowEstimator estimator(model);
+  estimator.SetNetworkScale(static_cast<double>(state.range(1)) / 100.0);
+  const auto reference = torch::rand({ size, size }) * 255;
+  const auto moving = torch::roll(reference, { 2, 1 }, { 0, 1 });
+  estimator.SetReference(reference);
+  auto flow = estimator.EstimateToReference(moving);
+  for (auto _ : state)
+  {
+    flow = estimator.EstimateToReference(moving, flow);
+    benchmark::DoNotOptimize(flow);
+  }
+  state.counters["frames/s"] = benchmark::Counter(static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
+}
+
 /** The same frame without reuse: both images encoded and no warm start (FlowEstimator::Estimate). */
 void
 WholeFrameCold(benchmark::State & state)
@@ -307,6 +332,12 @@ BENCHMARK(WholeFrame)
   ->Args({ 256, static_cast<int64_t>(CorrelationMode::AllPairs), 1, Float32 })
   ->Args({ 256, static_cast<int64_t>(CorrelationMode::OnDemand), 1, Float32 })
   ->Args({ 256, static_cast<int64_t>(CorrelationMode::OnDemand), 1, BFloat16 })
+  ->Unit(benchmark::kMillisecond)
+  ->UseRealTime();
+BENCHMARK(WholeFrameAtNetworkScale)
+  ->Args({ 256, 100 })
+  ->Args({ 256, 75 })
+  ->Args({ 256, 50 })
   ->Unit(benchmark::kMillisecond)
   ->UseRealTime();
 BENCHMARK(WholeFrameCold)->Arg(256)->Unit(benchmark::kMillisecond)->UseRealTime();
