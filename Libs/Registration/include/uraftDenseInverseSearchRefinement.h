@@ -18,6 +18,10 @@ struct DenseInverseSearchParameters
   /** Finest pyramid level of the patch search: 0 is full resolution, 1 half; -1 keeps the preset's (1 for
    *  medium, 2 for the others). */
   int finestScale = -1;
+  /** Gradient-descent iterations of each patch's search at each level; 0 keeps the preset's (25 for medium, 16
+   *  for fast, 12 for ultrafast). From the network's field 8 are more accurate than medium's 25, whose longer
+   *  searches wander further from a good start, and cost no more (Docs/Results.md). */
+  int gradientDescentIterations = 8;
 };
 
 /** "ultrafast", "fast" or "medium" as DenseInverseSearchParameters::preset; throws std::invalid_argument otherwise. */

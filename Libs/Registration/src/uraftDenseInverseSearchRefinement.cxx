@@ -60,6 +60,14 @@ RefineFlow(const ImageType * fixed, const ImageType * moving, const torch::Tenso
   {
     search->setFinestScale(parameters.finestScale);
   }
+  if (parameters.gradientDescentIterations < 0)
+  {
+    throw std::invalid_argument("dense inverse search: negative number of gradient-descent iterations");
+  }
+  if (parameters.gradientDescentIterations > 0)
+  {
+    search->setGradientDescentIterations(parameters.gradientDescentIterations);
+  }
   // DIS picks its coarsest level from the image size (as below, for its 8-pixel patches) and searches no level
   // at all when that lies under the finest one, as it does for small images: start from the coarsest then.
   const double patch = search->getPatchSize();

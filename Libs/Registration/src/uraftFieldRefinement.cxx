@@ -94,11 +94,20 @@ Describe(const FieldRefinementParameters & parameters)
     text << " (preset " << DenseInverseSearchPresetName(search.preset) << ", finest scale ";
     if (search.finestScale < 0)
     {
+      text << "of the preset";
+    }
+    else
+    {
+      text << search.finestScale;
+    }
+    text << ", gradient-descent iterations ";
+    if (search.gradientDescentIterations == 0)
+    {
       text << "of the preset)";
     }
     else
     {
-      text << search.finestScale << ")";
+      text << search.gradientDescentIterations << ")";
     }
   }
   else if (parameters.method == FieldRefinement::Variational)

@@ -176,6 +176,24 @@ TEST(FieldRefinement, DenseInverseSearchKeepsALargeMotionItStartsFrom)
   EXPECT_LT(MeanEndPointError(kept, truth, inside), 0.1 * grid.spacing[0]);
 }
 
+TEST(FieldRefinement, DenseInverseSearchRunsTheGradientDescentIterationsItIsGiven)
+{
+  // From a start 0.1 mm off the truth, the preset's 25 iterations and the default 8 both find the bump, by
+  // different paths.
+  const auto pair = BumpPair({});
+  const auto start = Add(pair.truth, UniformField(pair.fixed, 0.1, 0.0));
+  FieldRefinementParameters parameters;
+  const MetricRegion interior{ nullptr, 8 };
+  const auto withDefault = RefineDisplacementField(pair.fixed, pair.moving, start, parameters);
+  parameters.denseInverseSearch.gradientDescentIterations = 0;
+  const auto withPreset = RefineDisplacementField(pair.fixed, pair.moving, start, parameters);
+  EXPECT_GT(MeanEndPointError(withDefault, withPreset), 1e-5);
+  for (const auto * refined : { withDefault.GetPointer(), withPreset.GetPointer() })
+  {
+    EXPECT_LT(MeanEndPointError(refined, pair.truth, interior), 0.5 * MeanEndPointError(start, pair.truth, interior));
+  }
+}
+
 TEST(FieldRefinement, NoneAndNoIterationsReturnTheField)
 {
   const auto pair = BumpPair({});
@@ -210,6 +228,12 @@ TEST(FieldRefinement, NamesAndSettingsAreChecked)
   parameters.denseInverseSearch.preset = 3;
   EXPECT_THROW(RefineDisplacementField(pair.fixed, pair.moving, pair.truth, parameters), std::invalid_argument);
   EXPECT_NE(Describe(parameters).find("dis (preset 3"), std::string::npos) << Describe(parameters);
+  parameters.denseInverseSearch.preset = 2;
+  EXPECT_NE(Describe(parameters).find("gradient-descent iterations 8)"), std::string::npos) << Describe(parameters);
+  parameters.denseInverseSearch.gradientDescentIterations = 0;
+  EXPECT_NE(Describe(parameters).find("gradient-descent iterations of the preset)"), std::string::npos);
+  parameters.denseInverseSearch.gradientDescentIterations = -1;
+  EXPECT_THROW(RefineDisplacementField(pair.fixed, pair.moving, pair.truth, parameters), std::invalid_argument);
 
   synthetic::Grid tiny; // below the 16 x 16 that dense inverse search needs
   tiny.nx = 12;

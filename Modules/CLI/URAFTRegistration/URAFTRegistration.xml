@@ -109,7 +109,7 @@
     <string-enumeration>
       <name>fieldRefinement</name>
       <label>Field refinement</label>
-      <description><![CDATA[uraft: how the network's field, which it estimates at 1/8 resolution, is refined at full resolution. dis (the default): OpenCV's dense inverse search (preset medium) started from it, which tries the network's vector as each patch's candidate at every pyramid level and keeps the one that matches best; variational: OpenCV's variational refinement, coarse to fine over three levels; none: the network's field as it is. Benchmark error: dis 0.85 px, variational 1.07 px, none 1.44 px; per 256 x 256 frame on two cores either refinement takes half to two thirds of the network's time (Docs/Results.md).]]></description>
+      <description><![CDATA[uraft: how the network's field, which it estimates at 1/8 resolution, is refined at full resolution. dis (the default): OpenCV's dense inverse search (preset medium) started from it, which tries the network's vector as each patch's candidate at every pyramid level and keeps the one that matches best; variational: OpenCV's variational refinement, coarse to fine over three levels; none: the network's field as it is. Benchmark error: dis 0.85 px, variational 1.06 px (the network at half resolution before either), none 1.44 px (the network at full resolution); per 256 x 256 frame on two cores either refinement takes about as long as the network at half resolution (Docs/Results.md).]]></description>
       <longflag>fieldRefinement</longflag>
       <default>dis</default>
       <element>dis</element>
@@ -119,7 +119,7 @@
     <string-enumeration>
       <name>disPreset</name>
       <label>DIS preset</label>
-      <description><![CDATA[uraft, with --fieldRefinement dis: OpenCV's preset of dense inverse search. medium (the default) searches down to 1/2 resolution; fast and ultrafast stop at 1/4 and skip or shorten the variational step: on the benchmark 0.85, 1.07 and 1.13 px, at about 13, 6 and 5 ms per 256 x 256 frame on two cores (Docs/Results.md).]]></description>
+      <description><![CDATA[uraft, with --fieldRefinement dis: OpenCV's preset of dense inverse search. medium (the default) searches down to 1/2 resolution; fast and ultrafast stop at 1/4 and skip or shorten the variational step: on the benchmark 0.85, 1.04 and 1.12 px (the network at half resolution), at about 13, 6 and 5 ms per 256 x 256 frame on two cores (Docs/Results.md). Each patch's search runs 8 gradient-descent iterations, fewer than medium's own 25: from the network's field they are more accurate.]]></description>
       <longflag>disPreset</longflag>
       <default>medium</default>
       <element>medium</element>
