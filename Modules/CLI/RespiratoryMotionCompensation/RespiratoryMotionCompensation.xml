@@ -175,7 +175,7 @@
     <double>
       <name>networkScale</name>
       <label>Network scale</label>
-      <description><![CDATA[uraft: the fraction of the frames' resolution at which the network runs; its field is interpolated back and refined at full resolution. 0 (the default) is one half with a refinement (on the benchmark 0.87 against 0.85 px at full resolution, for about half the time per frame with the refinement) and full resolution with --fieldRefinement none.]]></description>
+      <description><![CDATA[uraft: the fraction of the frames' resolution at which the network runs; its field is interpolated back and refined at full resolution. 0 (the default) is one half with a refinement (on the benchmark 0.85 against 0.83 px at full resolution, in about half the time per frame with the refinement) and full resolution with --fieldRefinement none.]]></description>
       <longflag>networkScale</longflag>
       <default>0</default>
       <constraints>
