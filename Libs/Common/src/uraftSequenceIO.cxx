@@ -661,6 +661,7 @@ ReadSequence(const std::filesystem::path & path, double frameRate, unsigned mini
     }
     SequenceImageType::Pointer image;
     UInt8SequenceImageType::Pointer bytes; // 8-bit files are read as such and converted frame by frame
+    bool eightBit = false;
     const bool dicom = dynamic_cast<itk::GDCMImageIO *>(io.GetPointer()) != nullptr;
     try
     {
@@ -676,12 +677,13 @@ ReadSequence(const std::filesystem::path & path, double frameRate, unsigned mini
         throw std::runtime_error("cannot read " + path.string() + ": not a 2D+t sequence (" +
                                  std::to_string(io->GetNumberOfDimensions()) + " dimensions)");
       }
+      eightBit = io->GetComponentType() == itk::IOComponentEnum::UCHAR && io->GetNumberOfComponents() == 1;
       if (io->GetNumberOfDimensions() == 2 && io->GetNumberOfComponents() > 1 &&
           io->GetPixelType() == itk::IOPixelEnum::VECTOR)
       {
         image = ReadListAxisSequence(path, io);
       }
-      else if (io->GetComponentType() == itk::IOComponentEnum::UCHAR && io->GetNumberOfComponents() == 1)
+      else if (eightBit)
       {
         bytes = ReadImage<UInt8SequenceImageType>(path, io);
       }
@@ -706,8 +708,7 @@ ReadSequence(const std::filesystem::path & path, double frameRate, unsigned mini
       timestamps = TimestampsFromFrameTime(io->GetMetaDataDictionary(), frames);
     }
     sequence = image ? UnstackFrames(image, timestamps) : UnstackAsFloat(bytes.GetPointer(), timestamps);
-    sequence.fromUInt8 =
-      io->GetComponentType() == itk::IOComponentEnum::UCHAR && io->GetNumberOfComponents() == 1;
+    sequence.fromUInt8 = eightBit;
   }
   if (sequence.frames.size() < minimumFrames || sequence.frames.empty())
   {

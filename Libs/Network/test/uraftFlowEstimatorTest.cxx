@@ -3,8 +3,9 @@
 #include "uraftImagePreprocessing.h"
 
 #include <ATen/autocast_mode.h>
-#include <limits>
 #include <gtest/gtest.h>
+
+#include <limits>
 
 using namespace uraft;
 
