@@ -146,14 +146,30 @@ UpdateStepSmall(benchmark::State & state)
   }
 }
 
-/** A whole frame of a sequence at range(0) pixels: FlowEstimator::EstimateToReference with the reference encoded
- *  once (SetReference) and the previous flow as warm start; range(1) selects the correlation mode, range(2) the
- *  refinement iterations (12: the model default; 1: the pipeline's warm-started frames), range(3) the precision. */
+/** Times `estimator` on the frames of a sequence of size x size pixels: the reference encoded once (SetReference),
+ *  each frame started from the previous frame's flow (EstimateToReference), one untimed frame first. */
+void
+TimeWarmStartedFrames(benchmark::State & state, FlowEstimator & estimator, int64_t size)
+{
+  const auto reference = torch::rand({ size, size }) * 255;
+  const auto moving = torch::roll(reference, { 2, 1 }, { 0, 1 });
+  estimator.SetReference(reference);
+  auto flow = estimator.EstimateToReference(moving);
+  for (auto _ : state)
+  {
+    flow = estimator.EstimateToReference(moving, flow);
+    benchmark::DoNotOptimize(flow);
+  }
+  state.counters["frames/s"] = benchmark::Counter(static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
+}
+
+/** A whole frame of a sequence at range(0) pixels (TimeWarmStartedFrames); range(1) selects the correlation mode,
+ *  range(2) the refinement iterations (12: the model default; 1: the pipeline's warm-started frames), range(3) the
+ *  precision. */
 void
 WholeFrame(benchmark::State & state)
 {
   Setup();
-  const auto size = state.range(0);
   const auto mode = static_cast<CorrelationMode>(state.range(1));
   const auto precision = static_cast<InferencePrecision>(state.range(3));
   Model model;
@@ -162,42 +178,23 @@ WholeFrame(benchmark::State & state)
   FlowEstimator estimator(model);
   estimator.SetCorrelationMode(mode);
   estimator.SetPrecision(precision);
-  const auto reference = torch::rand({ size, size }) * 255;
-  const auto moving = torch::roll(reference, { 2, 1 }, { 0, 1 });
-  estimator.SetReference(reference);
-  auto flow = estimator.EstimateToReference(moving);
-  for (auto _ : state)
-  {
-    flow = estimator.EstimateToReference(moving, flow);
-    benchmark::DoNotOptimize(flow);
-  }
+  TimeWarmStartedFrames(state, estimator, state.range(0));
   state.SetLabel(ToString(mode) + ", " + std::to_string(state.range(2)) + " iterations, " + ToString(precision));
-  state.counters["frames/s"] = benchmark::Counter(static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
 }
 
-/** The pipeline's frame at range(0) pixels: WholeFrame's warm-started single iteration (automatic correlation mode
- *  and precision) with the network seeing the images at range(1) percent of their resolution
- *  (FlowEstimator::SetNetworkScale; the pipeline's default is 50 before its refinement, not timed here). */
+/** The pipeline's frame at range(0) pixels: one warm-started iteration (automatic correlation mode and precision)
+ *  with the network seeing the images at range(1) percent of their resolution (FlowEstimator::SetNetworkScale;
+ *  the pipeline's default is 50 before its refinement, not timed here). */
 void
 WholeFrameAtNetworkScale(benchmark::State & state)
 {
   Setup();
-  const auto size = state.range(0);
   Model model;
   model.network = RAFT(SmallConfiguration());
   model.metadata.iterations = 1;
   FlowEstimator estimator(model);
   estimator.SetNetworkScale(static_cast<double>(state.range(1)) / 100.0);
-  const auto reference = torch::rand({ size, size }) * 255;
-  const auto moving = torch::roll(reference, { 2, 1 }, { 0, 1 });
-  estimator.SetReference(reference);
-  auto flow = estimator.EstimateToReference(moving);
-  for (auto _ : state)
-  {
-    flow = estimator.EstimateToReference(moving, flow);
-    benchmark::DoNotOptimize(flow);
-  }
-  state.counters["frames/s"] = benchmark::Counter(static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
+  TimeWarmStartedFrames(state, estimator, state.range(0));
 }
 
 /** The same frame without reuse: both images encoded and no warm start (FlowEstimator::Estimate). */
