@@ -183,8 +183,7 @@ URAFTImageRegistrationFilter<TFixedImage, TMovingImage, TDisplacementField>::Gen
   torch::Tensor flow;
   try
   {
-    estimator->SetNetworkScale(m_NetworkScale != 0.0 ? m_NetworkScale
-                                                     : uraft::DefaultNetworkScale(m_FieldRefinementParameters));
+    estimator->SetNetworkScale(uraft::EffectiveNetworkScale(m_NetworkScale, m_FieldRefinementParameters));
     flow = estimator->Estimate(uraft::ImageToTensor(fixed), uraft::ImageToTensor(moving), initialFlow);
   }
   catch (const std::exception & error)

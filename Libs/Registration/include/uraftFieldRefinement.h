@@ -57,6 +57,10 @@ DisplacementFieldType::Pointer RefineDisplacementField(const ImageType * fixed, 
  *  resolution for the network alone. */
 double DefaultNetworkScale(const FieldRefinementParameters & parameters);
 
+/** The scale the network runs at when `requested` is asked for: `requested` itself, or DefaultNetworkScale when it
+ *  is 0 (the filter's, the pipeline's and the benchmark's "automatic"). */
+double EffectiveNetworkScale(double requested, const FieldRefinementParameters & parameters);
+
 /** One line describing the refinement and its settings, for PrintSelf and reports. */
 std::string Describe(const FieldRefinementParameters & parameters);
 

@@ -83,6 +83,12 @@ DefaultNetworkScale(const FieldRefinementParameters & parameters)
   return parameters.method == FieldRefinement::None ? 1.0 : 0.5;
 }
 
+double
+EffectiveNetworkScale(double requested, const FieldRefinementParameters & parameters)
+{
+  return requested != 0.0 ? requested : DefaultNetworkScale(parameters);
+}
+
 std::string
 Describe(const FieldRefinementParameters & parameters)
 {
