@@ -314,6 +314,7 @@ RunBenchmark(cli::Arguments & a)
   settings.precision = ParseInferencePrecision(a.GetString("precision"));
   settings.fieldRefinement = ParseFieldRefinementParameters(a.GetString("fieldRefinement"), a.GetString("disPreset"));
   settings.networkScale = EffectiveNetworkScale(a.GetDouble("networkScale"), settings.fieldRefinement);
+  settings.residualPasses = EffectiveResidualPasses(a.GetInt("residualPasses"), settings.fieldRefinement);
   settings.device = a.GetString("device"); // checked where the networks load, in the (forked) runs
   settings.threads = threads;
   settings.scratchDirectory = output;
@@ -361,6 +362,9 @@ RunBenchmark(cli::Arguments & a)
   context.settings.push_back("U-RAFT refinement of the network's fields: " + Describe(settings.fieldRefinement));
   context.settings.push_back("U-RAFT networks run at " + Fixed(settings.networkScale, 2) +
                              " of the frames' resolution" + (a.GetDouble("networkScale") != 0.0 ? "" : " (the default)"));
+  context.settings.push_back("U-RAFT residual passes: " + std::to_string(settings.residualPasses) +
+                             (settings.residualPasses > 0 ? " at twice the frames' resolution" : "") +
+                             (a.GetInt("residualPasses") >= 0 ? "" : " (the default)"));
   context.settings.push_back("U-RAFT precision: " + a.GetString("precision") +
                              (settings.precision == InferencePrecision::Auto
                                 ? std::string(CPUHasNativeBFloat16() ? " (bfloat16: " : " (float32: no ") +

@@ -108,6 +108,14 @@
       <constraints><minimum>0</minimum><maximum>1</maximum><step>0.05</step></constraints>
     </double>
     <integer>
+      <name>residualPasses</name>
+      <label>Residual passes</label>
+      <description><![CDATA[Passes of the networks on what their fields leave, each at twice the frames' resolution (uraft::FlowEstimator::SetResidualPasses). -1 (the default) is the pipeline's choice (uraft::DefaultResidualPasses): none with a refinement, 2 with --fieldRefinement none.]]></description>
+      <longflag>residualPasses</longflag>
+      <default>-1</default>
+      <constraints><minimum>-1</minimum><maximum>8</maximum><step>1</step></constraints>
+    </integer>
+    <integer>
       <name>threads</name>
       <label>Threads</label>
       <description><![CDATA[Threads of every method (ITK, LibTorch, OpenCV, elastix); 0 uses all cores.]]></description>

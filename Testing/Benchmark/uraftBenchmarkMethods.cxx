@@ -99,6 +99,7 @@ public:
     }
     m_Estimator.SetPrecision(settings.precision);
     m_Estimator.SetNetworkScale(settings.networkScale);
+    m_Estimator.SetResidualPasses(settings.residualPasses);
     SetNumberOfThreads(settings.threads);
   }
 

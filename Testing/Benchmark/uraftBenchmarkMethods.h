@@ -34,6 +34,7 @@ struct MethodSettings
   FieldRefinementParameters fieldRefinement; ///< of U-RAFT's fields, as the pipeline
   InferencePrecision precision = InferencePrecision::Auto; ///< of the U-RAFT networks
   double networkScale = 1.0;                               ///< of the U-RAFT networks (FlowEstimator::SetNetworkScale)
+  int residualPasses = 0;                                  ///< of the U-RAFT networks (FlowEstimator::SetResidualPasses)
   std::string device = "cpu";                              ///< where the U-RAFT networks run (uraft::ParseDevice)
   int threads = 2;
   std::filesystem::path scratchDirectory; ///< for elastix's files

@@ -135,6 +135,7 @@ public:
       filter->SetFieldRefinementParameters(m_Parameters.fieldRefinement);
       filter->SetPrecision(m_Parameters.precision);
       filter->SetNetworkScale(m_Parameters.networkScale);
+      filter->SetResidualPasses(m_Parameters.residualPasses);
       filter->SetNumberOfThreads(m_Threads);
       filter->Update();
       DisplacementFieldType::Pointer field = filter->GetOutput();

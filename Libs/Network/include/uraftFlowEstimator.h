@@ -7,6 +7,7 @@
 #include <torch/torch.h>
 
 #include <array>
+#include <memory>
 
 namespace uraft
 {
@@ -46,17 +47,30 @@ public:
    *  refinement per reference and iteration count. On by default. */
   void SetZeroMotionCalibration(bool calibrate) { m_ZeroMotionCalibration = calibrate; }
   bool GetZeroMotionCalibration() const { return m_ZeroMotionCalibration; }
-  /** The network sees the images resampled by this factor (0 < scale <= 1; 1 by default), never below
-   *  MinimumSize, and its field is interpolated back onto the images' grid. The network's work shrinks with the
-   *  square of the scale; the detail it cannot see is for a full-resolution refinement (uraft::RefineFlow). */
+  /** The network sees the images resampled by this factor (0 < scale <= MaximumScale; 1 by default), never below
+   *  MinimumSize, and its field is interpolated back onto the images' grid. The network's work grows with the
+   *  square of the scale; below 1, the detail it cannot see is for a full-resolution refinement (uraft::RefineFlow);
+   *  above 1, its 1/8-resolution grid is finer than an eighth of the pixels. */
   void SetNetworkScale(double scale);
   double GetNetworkScale() const { return m_NetworkScale; }
+  static constexpr double MaximumScale = 4.0;
+  /** Residual passes after each estimate (0 by default): the moving image is warped by the field so far and the
+   *  network registers what is left, seeing the images at the residual scale, and each residual is composed with
+   *  the field. One pass on the 1/8-resolution grid under-estimates small motions and misses fine detail; a pass on
+   *  the nearly aligned pair, on a finer grid, recovers much of both (a recursive cascade of one network). Each pass
+   *  costs one estimate at the residual scale, without a warm start. */
+  void SetResidualPasses(int passes);
+  int GetResidualPasses() const { return m_ResidualPasses; }
+  /** The network scale of the residual passes (0 < scale <= MaximumScale; 2 by default). */
+  void SetResidualScale(double scale);
+  double GetResidualScale() const { return m_ResidualScale; }
   /** See InferencePrecision; BFloat16 needs the CPU device. Auto by default. */
   void SetPrecision(InferencePrecision precision);
   InferencePrecision GetPrecision() const { return m_Precision; }
   /** Whether estimates run in bfloat16 (the resolved precision). */
   bool UsesBFloat16() const;
-  /** Bytes of correlation memory a frame of this size (before padding) needs in the current mode. */
+  /** Bytes of correlation memory a frame of this size (before padding) needs in the current mode (the larger of
+   *  the first and the residual passes'). */
   double CorrelationMemoryBytes(int64_t height, int64_t width) const;
 
   /** Registers moving to fixed; the fixed image's encoding is reused while the same fixed image comes again. */
@@ -76,6 +90,13 @@ private:
   torch::Tensor PrepareFlow(const torch::Tensor & flow) const;
   /** Height and width of what the network sees of an image of this size (see SetNetworkScale). */
   std::array<int64_t, 2> NetworkSize(int64_t height, int64_t width) const;
+  /** One estimate by the network, without the residual passes. */
+  torch::Tensor EstimateOnce(const torch::Tensor & moving, const torch::Tensor & initialFlow);
+  /** The estimator of the residual passes: this one's model and settings at the residual scale. */
+  FlowEstimator & ResidualEstimator();
+  /** Correlation bytes on a network grid of this size, before padding. */
+  double NetworkGridMemoryBytes(int64_t height, int64_t width) const;
+  /** Refuses work on a network grid of this size over the memory budget. */
   void CheckMemory(int64_t height, int64_t width) const;
   int EffectiveIterations() const { return m_Iterations > 0 ? m_Iterations : m_Model.metadata.iterations; }
 
@@ -91,6 +112,9 @@ private:
   torch::Tensor m_ReferenceImage; ///< the encoded reference as given (float), to recognise it again
   InferencePrecision m_Precision = InferencePrecision::Auto;
   double m_NetworkScale = 1.0;
+  int m_ResidualPasses = 0;
+  double m_ResidualScale = 2.0;
+  std::unique_ptr<FlowEstimator> m_ResidualEstimator; ///< created on first use; caches its own reference encoding
   bool m_ZeroMotionCalibration = true;
   torch::Tensor m_ZeroMotionResponse; ///< padded flow of the reference to itself, for the settings below
   int m_ZeroMotionIterations = 0;

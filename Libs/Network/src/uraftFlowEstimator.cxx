@@ -1,6 +1,7 @@
 #include "uraftFlowEstimator.h"
 
 #include "uraftCorrelationPyramid.h"
+#include "uraftSpatialTransformer.h"
 
 #include <ATen/autocast_mode.h>
 
@@ -121,13 +122,33 @@ FlowEstimator::SetPrecision(InferencePrecision precision)
   }
 }
 
+namespace
+{
+void
+CheckScale(double scale, const std::string & what)
+{
+  if (!(scale > 0.0 && scale <= FlowEstimator::MaximumScale))
+  {
+    throw std::runtime_error("the " + what + " must lie in (0, " +
+                             std::to_string(static_cast<int>(FlowEstimator::MaximumScale)) + "], not " +
+                             std::to_string(scale));
+  }
+}
+
+/** A side of length pixels resampled by scale; shrinking stops at the network's minimum and leaves a side already
+ *  below it as it is. */
+int64_t
+ScaledLength(int64_t length, double scale)
+{
+  const auto rounded = static_cast<int64_t>(std::llround(static_cast<double>(length) * scale));
+  return std::max(std::min(length, FlowEstimator::MinimumSize), rounded);
+}
+} // namespace
+
 void
 FlowEstimator::SetNetworkScale(double scale)
 {
-  if (!(scale > 0.0 && scale <= 1.0))
-  {
-    throw std::runtime_error("the network scale must lie in (0, 1], not " + std::to_string(scale));
-  }
+  CheckScale(scale, "network scale");
   if (scale != m_NetworkScale)
   {
     m_NetworkScale = scale;
@@ -138,14 +159,44 @@ FlowEstimator::SetNetworkScale(double scale)
   }
 }
 
+void
+FlowEstimator::SetResidualPasses(int passes)
+{
+  if (passes < 0)
+  {
+    throw std::runtime_error("the number of residual passes cannot be negative (" + std::to_string(passes) + ")");
+  }
+  m_ResidualPasses = passes;
+}
+
+void
+FlowEstimator::SetResidualScale(double scale)
+{
+  CheckScale(scale, "residual scale");
+  m_ResidualScale = scale;
+}
+
 std::array<int64_t, 2>
 FlowEstimator::NetworkSize(int64_t height, int64_t width) const
 {
-  auto scaled = [this](int64_t length) {
-    const auto rounded = static_cast<int64_t>(std::llround(static_cast<double>(length) * m_NetworkScale));
-    return std::min(length, std::max(MinimumSize, rounded));
-  };
-  return { scaled(height), scaled(width) };
+  return { ScaledLength(height, m_NetworkScale), ScaledLength(width, m_NetworkScale) };
+}
+
+FlowEstimator &
+FlowEstimator::ResidualEstimator()
+{
+  if (!m_ResidualEstimator)
+  {
+    m_ResidualEstimator = std::make_unique<FlowEstimator>(m_Model, m_Device); // shares this one's network
+  }
+  auto & residual = *m_ResidualEstimator;
+  residual.SetIterations(m_Iterations);
+  residual.SetConvergenceTolerance(m_ConvergenceTolerance);
+  residual.SetMemoryBudget(m_MemoryBudget);
+  residual.SetZeroMotionCalibration(m_ZeroMotionCalibration);
+  residual.SetPrecision(m_Precision);
+  residual.SetNetworkScale(m_ResidualScale);
+  return residual;
 }
 
 bool
@@ -161,11 +212,22 @@ FlowEstimator::UsesBFloat16() const
 double
 FlowEstimator::CorrelationMemoryBytes(int64_t height, int64_t width) const
 {
-  // The network's grid: scaled, padded to a multiple of 8 and to at least 64 pixels (see Prepare), at 1/8
-  // resolution.
   const auto size = NetworkSize(height, width);
-  const auto featureHeight = std::max<int64_t>(64, (size[0] + 7) / 8 * 8) / 8;
-  const auto featureWidth = std::max<int64_t>(64, (size[1] + 7) / 8 * 8) / 8;
+  const double bytes = NetworkGridMemoryBytes(size[0], size[1]);
+  if (m_ResidualPasses > 0)
+  {
+    return std::max(bytes,
+                    NetworkGridMemoryBytes(ScaledLength(height, m_ResidualScale), ScaledLength(width, m_ResidualScale)));
+  }
+  return bytes;
+}
+
+double
+FlowEstimator::NetworkGridMemoryBytes(int64_t height, int64_t width) const
+{
+  // Padded to a multiple of 8 and to at least 64 pixels (see Prepare), at 1/8 resolution.
+  const auto featureHeight = std::max<int64_t>(64, (height + 7) / 8 * 8) / 8;
+  const auto featureWidth = std::max<int64_t>(64, (width + 7) / 8 * 8) / 8;
   const auto & configuration = m_Model.network->Configuration();
   if (UsesOnDemandCorrelation(GetCorrelationMode(), featureHeight, featureWidth, EffectiveIterations()))
   {
@@ -182,7 +244,7 @@ FlowEstimator::CorrelationMemoryBytes(int64_t height, int64_t width) const
 void
 FlowEstimator::CheckMemory(int64_t height, int64_t width) const
 {
-  const auto bytes = CorrelationMemoryBytes(height, width);
+  const auto bytes = NetworkGridMemoryBytes(height, width);
   if (bytes > m_MemoryBudget)
   {
     const bool onDemand = UsesOnDemandCorrelation(GetCorrelationMode(), height / 8, width / 8, EffectiveIterations());
@@ -275,6 +337,26 @@ FlowEstimator::EstimateToReference(const torch::Tensor & moving, const torch::Te
   {
     throw std::runtime_error("the moving image must have the size of the fixed image");
   }
+  auto flow = EstimateOnce(moving, initialFlow);
+  if (m_ResidualPasses > 0)
+  {
+    torch::InferenceMode inference;
+    auto & residualEstimator = ResidualEstimator();
+    const auto movingBatch = moving.to(torch::kFloat).unsqueeze(0).unsqueeze(0);
+    for (int pass = 0; pass < m_ResidualPasses; ++pass)
+    {
+      // fixed(x) ~ warped(x + r(x)) = moving(x + r(x) + u(x + r(x))): the composed field is r + u o (id + r).
+      const auto warped = WarpImage(movingBatch, flow.unsqueeze(0)).squeeze(0).squeeze(0);
+      const auto residual = residualEstimator.Estimate(m_ReferenceImage, warped);
+      flow = (residual + WarpImage(flow.unsqueeze(0), residual.unsqueeze(0)).squeeze(0)).contiguous();
+    }
+  }
+  return flow;
+}
+
+torch::Tensor
+FlowEstimator::EstimateOnce(const torch::Tensor & moving, const torch::Tensor & initialFlow)
+{
   torch::InferenceMode inference;
   Padding padding;
   auto movingBatch = Prepare(moving, padding);

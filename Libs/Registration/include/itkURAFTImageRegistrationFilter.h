@@ -105,6 +105,10 @@ public:
    *  uraft::DefaultNetworkScale for the refinement set: one half with a refinement, full resolution without. */
   itkSetMacro(NetworkScale, double);
   itkGetConstMacro(NetworkScale, double);
+  /** Residual passes of the network on what its field leaves (uraft::FlowEstimator::SetResidualPasses); -1 (the
+   *  default) chooses uraft::DefaultResidualPasses for the refinement set: two without a refinement, none with. */
+  itkSetMacro(ResidualPasses, int);
+  itkGetConstMacro(ResidualPasses, int);
   /** LibTorch intra-op threads; 0 uses every hardware thread. */
   itkSetMacro(NumberOfThreads, int);
   itkGetConstMacro(NumberOfThreads, int);
@@ -144,6 +148,7 @@ private:
   uraft::InferencePrecision m_Precision{ uraft::InferencePrecision::Auto };
   uraft::FieldRefinementParameters m_FieldRefinementParameters;
   double m_NetworkScale{ 0.0 };
+  int m_ResidualPasses{ -1 };
   int m_NumberOfThreads{ 0 };
   std::string m_Device{ "cpu" };
   double m_MemoryBudget{ 4.0e9 };

@@ -184,6 +184,7 @@ URAFTImageRegistrationFilter<TFixedImage, TMovingImage, TDisplacementField>::Gen
   try
   {
     estimator->SetNetworkScale(uraft::EffectiveNetworkScale(m_NetworkScale, m_FieldRefinementParameters));
+    estimator->SetResidualPasses(uraft::EffectiveResidualPasses(m_ResidualPasses, m_FieldRefinementParameters));
     flow = estimator->Estimate(uraft::ImageToTensor(fixed), uraft::ImageToTensor(moving), initialFlow);
   }
   catch (const std::exception & error)
@@ -233,6 +234,15 @@ URAFTImageRegistrationFilter<TFixedImage, TMovingImage, TDisplacementField>::Pri
   else
   {
     os << "automatic (" << uraft::DefaultNetworkScale(m_FieldRefinementParameters) << ")" << std::endl;
+  }
+  os << indent << "ResidualPasses: ";
+  if (m_ResidualPasses >= 0)
+  {
+    os << m_ResidualPasses << std::endl;
+  }
+  else
+  {
+    os << "automatic (" << uraft::DefaultResidualPasses(m_FieldRefinementParameters) << ")" << std::endl;
   }
   os << indent << "NumberOfThreads: " << m_NumberOfThreads << std::endl;
   os << indent << "Device: " << m_Device << std::endl;

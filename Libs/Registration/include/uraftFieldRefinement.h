@@ -61,6 +61,14 @@ double DefaultNetworkScale(const FieldRefinementParameters & parameters);
  *  is 0 (the filter's, the pipeline's and the benchmark's "automatic"). */
 double EffectiveNetworkScale(double requested, const FieldRefinementParameters & parameters);
 
+/** Residual passes of the network (FlowEstimator::SetResidualPasses) when none are chosen: two for the network alone
+ *  (benchmark EPE 1.13 against 1.44 px with none, Docs/Results.md), none when a refinement at full resolution
+ *  follows, which recovers the same detail at a fraction of the cost. */
+int DefaultResidualPasses(const FieldRefinementParameters & parameters);
+
+/** `requested` residual passes, or DefaultResidualPasses when it is negative ("automatic"). */
+int EffectiveResidualPasses(int requested, const FieldRefinementParameters & parameters);
+
 /** One line describing the refinement and its settings, for PrintSelf and reports. */
 std::string Describe(const FieldRefinementParameters & parameters);
 

@@ -89,6 +89,18 @@ EffectiveNetworkScale(double requested, const FieldRefinementParameters & parame
   return requested != 0.0 ? requested : DefaultNetworkScale(parameters);
 }
 
+int
+DefaultResidualPasses(const FieldRefinementParameters & parameters)
+{
+  return parameters.method == FieldRefinement::None ? 2 : 0;
+}
+
+int
+EffectiveResidualPasses(int requested, const FieldRefinementParameters & parameters)
+{
+  return requested >= 0 ? requested : DefaultResidualPasses(parameters);
+}
+
 std::string
 Describe(const FieldRefinementParameters & parameters)
 {

@@ -110,6 +110,7 @@ CompensationParameters Parameters(const cli::Arguments & a)
   p.fieldRefinement = ParseFieldRefinementParameters(a.GetString("fieldRefinement"), a.GetString("disPreset"));
   p.precision = ParseInferencePrecision(a.GetString("precision"));
   p.networkScale = a.GetDouble("networkScale");
+  p.residualPasses = a.GetInt("residualPasses");
   if (a.HasValue("trackPoint"))
   {
     const std::vector<double> point = a.GetDoubleVector("trackPoint");

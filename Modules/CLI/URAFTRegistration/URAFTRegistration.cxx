@@ -60,6 +60,7 @@ DisplacementFieldType::Pointer RegisterWithURAFT(const cli::Arguments & a, const
     ParseFieldRefinementParameters(a.GetString("fieldRefinement"), a.GetString("disPreset")));
   filter->SetPrecision(ParseInferencePrecision(a.GetString("precision")));
   filter->SetNetworkScale(a.GetDouble("networkScale"));
+  filter->SetResidualPasses(a.GetInt("residualPasses"));
   filter->SetNumberOfThreads(a.GetInt("threads"));
   filter->SetDevice(a.GetString("device"));
   filter->AddObserver(itk::ProgressEvent(), observer);
