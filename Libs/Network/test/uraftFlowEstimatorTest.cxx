@@ -1,4 +1,5 @@
 #include "uraftFlowEstimator.h"
+#include "uraftSpatialTransformer.h"
 
 #include "uraftImagePreprocessing.h"
 
@@ -206,9 +207,48 @@ TEST(FlowEstimator, AtANetworkScaleTheNetworkSeesResampledImagesAndItsFieldComes
   estimator.SetNetworkScale(1.0);
   EXPECT_TRUE(torch::allclose(estimator.EstimateToReference(moving, initial), full, 1e-5, 1e-5));
 
-  for (const double wrong : { 0.0, -0.5, 1.5, std::numeric_limits<double>::quiet_NaN() })
+  // Above 1 the network sees the images upsampled.
+  estimator.SetNetworkScale(2.0);
+  auto grow = [](const torch::Tensor & image) { return ResizeImages(image.unsqueeze(0).unsqueeze(0), 192, 256)[0][0]; };
+  const auto large = onHalfImages.Estimate(grow(fixed), grow(moving), ResizeFlows(initial.unsqueeze(0), 192, 256)[0]);
+  EXPECT_TRUE(torch::allclose(estimator.Estimate(fixed, moving, initial),
+                              ResizeFlows(large.unsqueeze(0), 96, 128)[0], 1e-4, 1e-4));
+
+  for (const double wrong : { 0.0, -0.5, 4.5, std::numeric_limits<double>::quiet_NaN() })
   {
     EXPECT_THROW(estimator.SetNetworkScale(wrong), std::runtime_error) << wrong;
+    EXPECT_THROW(estimator.SetResidualScale(wrong), std::runtime_error) << wrong;
   }
   EXPECT_THROW(estimator.EstimateToReference(moving, torch::zeros({ 2, 48, 64 })), std::runtime_error);
+}
+
+TEST(FlowEstimator, ResidualPassesRegisterWhatTheFieldLeavesAndComposeIt)
+{
+  torch::manual_seed(5);
+  const auto fixed = torch::rand({ 64, 80 }) * 255;
+  const auto moving = torch::rand({ 64, 80 }) * 255;
+  const auto initial = torch::rand({ 2, 64, 80 }) * 4 - 2;
+  FlowEstimator estimator(UntrainedModel());
+  EXPECT_EQ(estimator.GetResidualPasses(), 0);
+  EXPECT_EQ(estimator.GetResidualScale(), 2.0);
+  estimator.SetCorrelationMode(CorrelationMode::AllPairs);
+  const auto first = estimator.Estimate(fixed, moving, initial);
+  const double firstMemory = estimator.CorrelationMemoryBytes(1024, 1024);
+
+  // One pass by hand: the network at twice the resolution on the moving image warped by the first field, from
+  // zero; then fixed(x) ~ moving(x + r(x) + u(x + r(x))).
+  FlowEstimator atTwice(UntrainedModel());
+  atTwice.SetNetworkScale(2.0);
+  const auto warped = WarpImage(moving.unsqueeze(0).unsqueeze(0), first.unsqueeze(0))[0][0];
+  const auto residual = atTwice.Estimate(fixed, warped);
+  const auto composed = residual + WarpImage(first.unsqueeze(0), residual.unsqueeze(0))[0];
+
+  estimator.SetResidualPasses(1);
+  EXPECT_TRUE(torch::allclose(estimator.Estimate(fixed, moving, initial), composed, 1e-4, 1e-4));
+  EXPECT_NEAR(estimator.CorrelationMemoryBytes(1024, 1024), 16.0 * firstMemory, 0.01 * 16.0 * firstMemory);
+  estimator.SetResidualPasses(2); // the second pass starts from the first's composition
+  EXPECT_FALSE(torch::allclose(estimator.Estimate(fixed, moving, initial), composed, 1e-3, 1e-3));
+  estimator.SetResidualPasses(0);
+  EXPECT_TRUE(torch::allclose(estimator.Estimate(fixed, moving, initial), first, 1e-5, 1e-5));
+  EXPECT_THROW(estimator.SetResidualPasses(-1), std::runtime_error);
 }

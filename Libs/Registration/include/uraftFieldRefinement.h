@@ -66,7 +66,7 @@ double EffectiveNetworkScale(double requested, const FieldRefinementParameters &
  *  follows, which recovers the same detail at a fraction of the cost. */
 int DefaultResidualPasses(const FieldRefinementParameters & parameters);
 
-/** `requested` residual passes, or DefaultResidualPasses when it is negative ("automatic"). */
+/** `requested` residual passes, or DefaultResidualPasses when it is -1 ("automatic"). */
 int EffectiveResidualPasses(int requested, const FieldRefinementParameters & parameters);
 
 /** One line describing the refinement and its settings, for PrintSelf and reports. */

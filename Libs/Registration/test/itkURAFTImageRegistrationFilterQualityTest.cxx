@@ -41,15 +41,62 @@ ShippedModel()
   }
 
 DisplacementFieldType::Pointer
-Register(const ImageType * fixed, const ImageType * moving)
+Register(const ImageType * fixed, const ImageType * moving,
+         FieldRefinement refinement = FieldRefinementParameters{}.method)
 {
   auto filter = FilterType::New();
   filter->SetFixedImage(fixed);
   filter->SetMovingImage(moving);
   filter->SetFlowEstimator(ShippedModel());
+  filter->SetFieldRefinement(refinement);
   filter->SetNumberOfThreads(2);
   filter->Update();
   return filter->GetOutput();
+}
+
+struct PairErrors
+{
+  double uraft = 0.0;  ///< mean EPE (mm) of the filter
+  double demons = 0.0; ///< of ITK's diffeomorphic demons
+};
+
+/** Both methods on three simulated breathing pairs (lung, liver, lung; seeds never used in training), each the
+ *  frame farthest from the reference breathing state registered to the reference. */
+PairErrors
+BreathingPairErrors(FieldRefinement refinement)
+{
+  PairErrors errors;
+  for (std::uint64_t seed : { 901u, 902u, 903u })
+  {
+    RespiratorySimulationParameters parameters;
+    parameters.width = 128;
+    parameters.height = 128;
+    parameters.numberOfFrames = 9;
+    parameters.frameRate = 4.0;
+    parameters.respirationRate = 13.7;
+    parameters.amplitude = 2.5;
+    parameters.outOfPlane = 0.1;
+    parameters.seed = seed;
+    parameters.tissue = seed % 2 ? Tissue::Lung : Tissue::Liver;
+    const auto simulation = SimulateRespiratoryUltrasound(parameters);
+    size_t frame = 1;
+    for (size_t i = 1; i < simulation.breathing.size(); ++i)
+    {
+      if (std::abs(simulation.breathing[i] - simulation.breathing[0]) >
+          std::abs(simulation.breathing[frame] - simulation.breathing[0]))
+      {
+        frame = i;
+      }
+    }
+    const auto * fixed = simulation.sequence.frames[0].GetPointer();
+    const auto * moving = simulation.sequence.frames[frame].GetPointer();
+    const auto * truth = simulation.groundTruth.fields[frame].GetPointer();
+    MetricRegion region;
+    region.borderMargin = 8;
+    errors.uraft += EndPointError(Register(fixed, moving, refinement), truth, region).mean / 3.0;
+    errors.demons += EndPointError(RegisterWithDemons(fixed, moving), truth, region).mean / 3.0;
+  }
+  return errors;
 }
 
 } // namespace
@@ -94,39 +141,16 @@ TEST(URAFTModelQuality, FilterRecoversATranslationAndASmoothDeformation)
 TEST(URAFTModelQuality, FilterBeatsDiffeomorphicDemonsOnSimulatedUltrasound)
 {
   REQUIRE_SHIPPED_MODEL();
-  double uraftError = 0.0, demonsError = 0.0;
-  for (std::uint64_t seed : { 901u, 902u, 903u })
-  {
-    RespiratorySimulationParameters parameters;
-    parameters.width = 128;
-    parameters.height = 128;
-    parameters.numberOfFrames = 9;
-    parameters.frameRate = 4.0;
-    parameters.respirationRate = 13.7;
-    parameters.amplitude = 2.5;
-    parameters.outOfPlane = 0.1;
-    parameters.seed = seed;
-    parameters.tissue = seed % 2 ? Tissue::Lung : Tissue::Liver;
-    const auto simulation = SimulateRespiratoryUltrasound(parameters);
-    // The frame farthest from the reference breathing state.
-    size_t frame = 1;
-    for (size_t i = 1; i < simulation.breathing.size(); ++i)
-    {
-      if (std::abs(simulation.breathing[i] - simulation.breathing[0]) >
-          std::abs(simulation.breathing[frame] - simulation.breathing[0]))
-      {
-        frame = i;
-      }
-    }
-    const auto * fixed = simulation.sequence.frames[0].GetPointer();
-    const auto * moving = simulation.sequence.frames[frame].GetPointer();
-    const auto * truth = simulation.groundTruth.fields[frame].GetPointer();
-    MetricRegion region;
-    region.borderMargin = 8;
-    uraftError += EndPointError(Register(fixed, moving), truth, region).mean;
-    demonsError += EndPointError(RegisterWithDemons(fixed, moving), truth, region).mean;
-  }
-  std::cout << "breathing pairs: U-RAFT " << uraftError / 3 << " mm, diffeomorphic demons " << demonsError / 3
-            << " mm\n";
-  EXPECT_LT(uraftError, demonsError) << "U-RAFT " << uraftError / 3 << " mm, demons " << demonsError / 3 << " mm";
+  const auto errors = BreathingPairErrors(FieldRefinementParameters{}.method);
+  std::cout << "breathing pairs: U-RAFT " << errors.uraft << " mm, diffeomorphic demons " << errors.demons << " mm\n";
+  EXPECT_LT(errors.uraft, errors.demons);
+}
+
+TEST(URAFTModelQuality, NetworkAloneBeatsDiffeomorphicDemonsOnSimulatedUltrasound)
+{
+  REQUIRE_SHIPPED_MODEL();
+  const auto errors = BreathingPairErrors(FieldRefinement::None); // the network and its residual passes
+  std::cout << "breathing pairs: U-RAFT's network alone " << errors.uraft << " mm, diffeomorphic demons "
+            << errors.demons << " mm\n";
+  EXPECT_LT(errors.uraft, errors.demons);
 }

@@ -165,7 +165,39 @@ TEST(URAFTImageRegistrationFilter, TheNetworkRunsAtHalfResolutionBeforeARefineme
   wrong->SetFixedImage(fixed);
   wrong->SetMovingImage(moving);
   wrong->SetModelFileName(UntrainedModelFile().string());
-  wrong->SetNetworkScale(1.5);
+  wrong->SetNetworkScale(5.0);
+  EXPECT_THROW(wrong->Update(), itk::ExceptionObject);
+}
+
+TEST(URAFTImageRegistrationFilter, TheNetworkAloneMakesTwoResidualPassesUnlessToldOtherwise)
+{
+  synthetic::Grid grid;
+  const auto fixed = synthetic::MakeSpeckleImage(grid);
+  const auto moving = synthetic::MakeSpeckleImage(grid, 8);
+  auto run = [&](FieldRefinement refinement, int passes) {
+    auto filter = FilterType::New();
+    filter->SetFixedImage(fixed);
+    filter->SetMovingImage(moving);
+    filter->SetModelFileName(UntrainedModelFile().string());
+    filter->SetFieldRefinement(refinement);
+    EXPECT_EQ(filter->GetResidualPasses(), -1);
+    filter->SetResidualPasses(passes);
+    filter->Update();
+    std::ostringstream description;
+    filter->Print(description);
+    EXPECT_NE(description.str().find(passes < 0 ? "ResidualPasses: automatic" : "ResidualPasses: 1"),
+              std::string::npos);
+    return filter->GetFlowEstimator()->GetResidualPasses();
+  };
+  EXPECT_EQ(run(FieldRefinement::DenseInverseSearch, -1), 0);
+  EXPECT_EQ(run(FieldRefinement::None, -1), 2);
+  EXPECT_EQ(run(FieldRefinement::DenseInverseSearch, 1), 1);
+
+  auto wrong = FilterType::New();
+  wrong->SetFixedImage(fixed);
+  wrong->SetMovingImage(moving);
+  wrong->SetModelFileName(UntrainedModelFile().string());
+  wrong->SetResidualPasses(-2);
   EXPECT_THROW(wrong->Update(), itk::ExceptionObject);
 }
 

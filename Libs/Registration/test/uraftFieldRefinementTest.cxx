@@ -241,6 +241,11 @@ TEST(FieldRefinement, NamesAndSettingsAreChecked)
   EXPECT_EQ(EffectiveNetworkScale(0.75, parameters), 0.75);
   EXPECT_EQ(EffectiveNetworkScale(0.0, parameters), 0.5);
   EXPECT_EQ(EffectiveNetworkScale(0.0, none), 1.0);
+  // Residual passes: as asked, or two for the network alone and none before a refinement.
+  EXPECT_EQ(EffectiveResidualPasses(1, parameters), 1);
+  EXPECT_EQ(EffectiveResidualPasses(0, none), 0);
+  EXPECT_EQ(EffectiveResidualPasses(-1, parameters), 0);
+  EXPECT_EQ(EffectiveResidualPasses(-1, none), 2);
 
   synthetic::Grid tiny; // below the 16 x 16 that dense inverse search needs
   tiny.nx = 12;
