@@ -346,7 +346,10 @@ FlowEstimator::EstimateToReference(const torch::Tensor & moving, const torch::Te
     for (int pass = 0; pass < m_ResidualPasses; ++pass)
     {
       // fixed(x) ~ warped(x + r(x)) = moving(x + r(x) + u(x + r(x))): the composed field is r + u o (id + r).
-      const auto warped = WarpImage(movingBatch, flow.unsqueeze(0)).squeeze(0).squeeze(0);
+      // A zero field leaves the moving image as it is (resampling would perturb it by rounding), so that a still
+      // pair stays exactly still.
+      const auto warped = flow.any().item<bool>() ? WarpImage(movingBatch, flow.unsqueeze(0)).squeeze(0).squeeze(0)
+                                                  : movingBatch[0][0];
       const auto residual = residualEstimator.Estimate(m_ReferenceImage, warped);
       flow = (residual + WarpImage(flow.unsqueeze(0), residual.unsqueeze(0)).squeeze(0)).contiguous();
     }

@@ -248,6 +248,8 @@ TEST(FlowEstimator, ResidualPassesRegisterWhatTheFieldLeavesAndComposeIt)
   EXPECT_NEAR(estimator.CorrelationMemoryBytes(1024, 1024), 16.0 * firstMemory, 0.01 * 16.0 * firstMemory);
   estimator.SetResidualPasses(2); // the second pass starts from the first's composition
   EXPECT_FALSE(torch::allclose(estimator.Estimate(fixed, moving, initial), composed, 1e-3, 1e-3));
+  // With the zero-motion calibration a still pair stays exactly still through the passes.
+  EXPECT_EQ(estimator.Estimate(fixed, fixed).abs().max().item<float>(), 0.0f);
   estimator.SetResidualPasses(0);
   EXPECT_TRUE(torch::allclose(estimator.Estimate(fixed, moving, initial), first, 1e-5, 1e-5));
   EXPECT_THROW(estimator.SetResidualPasses(-1), std::runtime_error);

@@ -235,7 +235,8 @@ std::vector<double> RelativeTimes(const std::vector<double> & timestamps)
 cv::Mat TimePlot(const std::string & title, const std::vector<double> & times, const std::vector<double> & before,
                  const std::vector<double> & after)
 {
-  const double top = std::max(1e-3, 1.1 * Maximum(before, after));
+  // Headroom above the curves for the two-entry legend in the top right corner.
+  const double top = std::max(1e-3, 1.3 * Maximum(before, after));
   Plot plot(title, "time (s)", "displacement (mm)", 0.0, times.empty() ? 1.0 : std::max(times.back(), 1e-3), 0.0, top);
   plot.Line(times, before, Orange, "before compensation");
   if (!after.empty())

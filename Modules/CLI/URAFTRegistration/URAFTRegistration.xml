@@ -182,7 +182,7 @@
     <integer>
       <name>residualPasses</name>
       <label>Residual passes</label>
-      <description><![CDATA[uraft: passes of the network on what its field leaves: the moving image is warped by the field so far and the network, seeing the images at twice their resolution, registers the rest, which is composed with the field. -1 (the default) is two with --fieldRefinement none (on the benchmark 1.13 against 1.44 px with none, at about five times the time per frame) and none with a refinement, which recovers that detail at less cost.]]></description>
+      <description><![CDATA[uraft: passes of the network on what its field leaves: the moving image is warped by the field so far and the network, seeing the images at twice their resolution, registers the rest, which is composed with the field. -1 (the default) is two with --fieldRefinement none (on the benchmark 1.13 against 1.44 px without them, below diffeomorphic demons' 1.19, at about seven times the time per frame) and none with a refinement, which recovers that detail at less cost.]]></description>
       <longflag>residualPasses</longflag>
       <default>-1</default>
       <constraints>
