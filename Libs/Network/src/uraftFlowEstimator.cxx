@@ -101,8 +101,16 @@ FlowEstimator::FlowEstimator(Model model, torch::Device device)
   : m_Model(std::move(model))
   , m_Device(device)
 {
-  m_Model.network->to(m_Device);
-  m_Model.network->eval();
+  // Only what is needed: the network may be shared with estimators computing in other threads.
+  const auto parameters = m_Model.network->parameters();
+  if (std::any_of(parameters.begin(), parameters.end(), [this](const torch::Tensor & p) { return p.device() != m_Device; }))
+  {
+    m_Model.network->to(m_Device);
+  }
+  if (m_Model.network->is_training())
+  {
+    m_Model.network->eval();
+  }
 }
 
 void

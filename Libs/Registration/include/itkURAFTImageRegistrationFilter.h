@@ -101,7 +101,7 @@ public:
   }
   const uraft::FieldRefinementParameters & GetFieldRefinementParameters() const { return m_FieldRefinementParameters; }
   /** The fraction of the fixed image's resolution at which the network runs (uraft::FlowEstimator::SetNetworkScale,
-   *  in (0, 1]); its field is interpolated back before the refinement. 0 (the default) chooses
+   *  in (0, 4]); its field is interpolated back before the refinement. 0 (the default) chooses
    *  uraft::DefaultNetworkScale for the refinement set: one half with a refinement, full resolution without. */
   itkSetMacro(NetworkScale, double);
   itkGetConstMacro(NetworkScale, double);

@@ -62,7 +62,7 @@ double DefaultNetworkScale(const FieldRefinementParameters & parameters);
 double EffectiveNetworkScale(double requested, const FieldRefinementParameters & parameters);
 
 /** Residual passes of the network (FlowEstimator::SetResidualPasses) when none are chosen: two for the network alone
- *  (benchmark EPE 1.13 against 1.44 px with none, Docs/Results.md), none when a refinement at full resolution
+ *  (benchmark EPE 1.13 against 1.44 px without them, Docs/Results.md), none when a refinement at full resolution
  *  follows, which recovers the same detail at a fraction of the cost. */
 int DefaultResidualPasses(const FieldRefinementParameters & parameters);
 
