@@ -41,6 +41,17 @@ UntrainedModelFile()
   return path;
 }
 
+/** A filter over the untrained network, for the pair. */
+FilterType::Pointer
+UntrainedFilter(const ImageType * fixed, const ImageType * moving)
+{
+  auto filter = FilterType::New();
+  filter->SetFixedImage(fixed);
+  filter->SetMovingImage(moving);
+  filter->SetModelFileName(UntrainedModelFile().string());
+  return filter;
+}
+
 } // namespace
 
 TEST(URAFTImageRegistrationFilter, OutputLiesOnTheFixedGridAndFeedsWarpImageFilter)
@@ -143,10 +154,7 @@ TEST(URAFTImageRegistrationFilter, TheNetworkRunsAtHalfResolutionBeforeARefineme
   const auto fixed = synthetic::MakeSpeckleImage(grid);
   const auto moving = synthetic::MakeSpeckleImage(grid, 8);
   auto run = [&](FieldRefinement refinement, double scale) {
-    auto filter = FilterType::New();
-    filter->SetFixedImage(fixed);
-    filter->SetMovingImage(moving);
-    filter->SetModelFileName(UntrainedModelFile().string());
+    auto filter = UntrainedFilter(fixed, moving);
     filter->SetFieldRefinement(refinement);
     EXPECT_EQ(filter->GetNetworkScale(), 0.0);
     filter->SetNetworkScale(scale);
@@ -161,10 +169,7 @@ TEST(URAFTImageRegistrationFilter, TheNetworkRunsAtHalfResolutionBeforeARefineme
   EXPECT_EQ(run(FieldRefinement::None, 0.0), 1.0);
   EXPECT_EQ(run(FieldRefinement::None, 0.75), 0.75);
 
-  auto wrong = FilterType::New();
-  wrong->SetFixedImage(fixed);
-  wrong->SetMovingImage(moving);
-  wrong->SetModelFileName(UntrainedModelFile().string());
+  auto wrong = UntrainedFilter(fixed, moving);
   wrong->SetNetworkScale(5.0);
   EXPECT_THROW(wrong->Update(), itk::ExceptionObject);
 }
@@ -175,10 +180,7 @@ TEST(URAFTImageRegistrationFilter, TheNetworkAloneMakesTwoResidualPassesUnlessTo
   const auto fixed = synthetic::MakeSpeckleImage(grid);
   const auto moving = synthetic::MakeSpeckleImage(grid, 8);
   auto run = [&](FieldRefinement refinement, int passes) {
-    auto filter = FilterType::New();
-    filter->SetFixedImage(fixed);
-    filter->SetMovingImage(moving);
-    filter->SetModelFileName(UntrainedModelFile().string());
+    auto filter = UntrainedFilter(fixed, moving);
     filter->SetFieldRefinement(refinement);
     EXPECT_EQ(filter->GetResidualPasses(), -1);
     filter->SetResidualPasses(passes);
@@ -193,10 +195,7 @@ TEST(URAFTImageRegistrationFilter, TheNetworkAloneMakesTwoResidualPassesUnlessTo
   EXPECT_EQ(run(FieldRefinement::None, -1), 2);
   EXPECT_EQ(run(FieldRefinement::DenseInverseSearch, 1), 1);
 
-  auto wrong = FilterType::New();
-  wrong->SetFixedImage(fixed);
-  wrong->SetMovingImage(moving);
-  wrong->SetModelFileName(UntrainedModelFile().string());
+  auto wrong = UntrainedFilter(fixed, moving);
   wrong->SetResidualPasses(-2);
   EXPECT_THROW(wrong->Update(), itk::ExceptionObject);
 }
