@@ -182,19 +182,35 @@ WholeFrame(benchmark::State & state)
   state.SetLabel(ToString(mode) + ", " + std::to_string(state.range(2)) + " iterations, " + ToString(precision));
 }
 
-/** The pipeline's frame at range(0) pixels: one warm-started iteration (automatic correlation mode and precision)
- *  with the network seeing the images at range(1) percent of their resolution (FlowEstimator::SetNetworkScale;
- *  the pipeline's default is 50 before its refinement, not timed here). */
+/** The pipeline's frame at range(0) pixels (TimeWarmStartedFrames): one warm-started iteration, automatic
+ *  correlation mode and precision, the network at this scale and with these residual passes. */
 void
-WholeFrameAtNetworkScale(benchmark::State & state)
+TimePipelineFrame(benchmark::State & state, double networkScale, int residualPasses)
 {
   Setup();
   Model model;
   model.network = RAFT(SmallConfiguration());
   model.metadata.iterations = 1;
   FlowEstimator estimator(model);
-  estimator.SetNetworkScale(static_cast<double>(state.range(1)) / 100.0);
+  estimator.SetNetworkScale(networkScale);
+  estimator.SetResidualPasses(residualPasses);
   TimeWarmStartedFrames(state, estimator, state.range(0));
+}
+
+/** The network seeing the images at range(1) percent of their resolution (FlowEstimator::SetNetworkScale; the
+ *  pipeline's default is 50 before its refinement, not timed here). */
+void
+WholeFrameAtNetworkScale(benchmark::State & state)
+{
+  TimePipelineFrame(state, static_cast<double>(state.range(1)) / 100.0, 0);
+}
+
+/** The network alone with range(1) residual passes at twice the resolution (FlowEstimator::SetResidualPasses; the
+ *  filter's default without a refinement is 2). */
+void
+WholeFrameWithResidualPasses(benchmark::State & state)
+{
+  TimePipelineFrame(state, 1.0, static_cast<int>(state.range(1)));
 }
 
 /** The same frame without reuse: both images encoded and no warm start (FlowEstimator::Estimate). */
@@ -335,6 +351,12 @@ BENCHMARK(WholeFrameAtNetworkScale)
   ->Args({ 256, 100 })
   ->Args({ 256, 75 })
   ->Args({ 256, 50 })
+  ->Unit(benchmark::kMillisecond)
+  ->UseRealTime();
+BENCHMARK(WholeFrameWithResidualPasses)
+  ->Args({ 256, 0 })
+  ->Args({ 256, 1 })
+  ->Args({ 256, 2 })
   ->Unit(benchmark::kMillisecond)
   ->UseRealTime();
 BENCHMARK(WholeFrameCold)->Arg(256)->Unit(benchmark::kMillisecond)->UseRealTime();
