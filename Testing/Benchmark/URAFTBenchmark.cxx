@@ -364,7 +364,7 @@ RunBenchmark(cli::Arguments & a)
                              " of the frames' resolution" + (a.GetDouble("networkScale") != 0.0 ? "" : " (the default)"));
   context.settings.push_back("U-RAFT residual passes: " + std::to_string(settings.residualPasses) +
                              (settings.residualPasses > 0 ? " at twice the frames' resolution" : "") +
-                             (a.GetInt("residualPasses") >= 0 ? "" : " (the default)"));
+                             (a.GetInt("residualPasses") != AutomaticResidualPasses ? "" : " (the default)"));
   context.settings.push_back("U-RAFT precision: " + a.GetString("precision") +
                              (settings.precision == InferencePrecision::Auto
                                 ? std::string(CPUHasNativeBFloat16() ? " (bfloat16: " : " (float32: no ") +

@@ -64,9 +64,9 @@ struct CompensationParameters
   /** uraft: the fraction of the frames' resolution at which the network runs; 0: DefaultNetworkScale, one half
    *  with a refinement (itk::URAFTImageRegistrationFilter::SetNetworkScale). */
   double networkScale = 0.0;
-  /** uraft: residual passes of the network; -1: DefaultResidualPasses, none with a refinement
+  /** uraft: residual passes of the network; AutomaticResidualPasses: DefaultResidualPasses, none with a refinement
    *  (itk::URAFTImageRegistrationFilter::SetResidualPasses). */
-  int residualPasses = -1;
+  int residualPasses = AutomaticResidualPasses;
   /** uraft: LibTorch threads (0: all cores). The demons use ITK's global default number of threads. */
   int threads = 0;
   /** Frames registered at once, each on threads / parallelFrames of LibTorch's threads (at least one). The frames,

@@ -148,7 +148,7 @@ private:
   uraft::InferencePrecision m_Precision{ uraft::InferencePrecision::Auto };
   uraft::FieldRefinementParameters m_FieldRefinementParameters;
   double m_NetworkScale{ 0.0 };
-  int m_ResidualPasses{ -1 };
+  int m_ResidualPasses{ uraft::AutomaticResidualPasses };
   int m_NumberOfThreads{ 0 };
   std::string m_Device{ "cpu" };
   double m_MemoryBudget{ 4.0e9 };

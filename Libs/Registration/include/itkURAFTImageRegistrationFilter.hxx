@@ -236,7 +236,7 @@ URAFTImageRegistrationFilter<TFixedImage, TMovingImage, TDisplacementField>::Pri
     os << "automatic (" << uraft::DefaultNetworkScale(m_FieldRefinementParameters) << ")" << std::endl;
   }
   os << indent << "ResidualPasses: ";
-  if (m_ResidualPasses >= 0)
+  if (m_ResidualPasses != uraft::AutomaticResidualPasses)
   {
     os << m_ResidualPasses << std::endl;
   }

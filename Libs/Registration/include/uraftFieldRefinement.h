@@ -66,7 +66,11 @@ double EffectiveNetworkScale(double requested, const FieldRefinementParameters &
  *  follows, which recovers the same detail at a fraction of the cost. */
 int DefaultResidualPasses(const FieldRefinementParameters & parameters);
 
-/** `requested` residual passes, or DefaultResidualPasses when it is -1 ("automatic"). */
+/** The residual passes that ask for DefaultResidualPasses (the filter's, the pipeline's and the benchmark's
+ *  "automatic"). */
+constexpr int AutomaticResidualPasses = -1;
+
+/** `requested` residual passes, or DefaultResidualPasses when it is AutomaticResidualPasses. */
 int EffectiveResidualPasses(int requested, const FieldRefinementParameters & parameters);
 
 /** One line describing the refinement and its settings, for PrintSelf and reports. */

@@ -98,7 +98,7 @@ DefaultResidualPasses(const FieldRefinementParameters & parameters)
 int
 EffectiveResidualPasses(int requested, const FieldRefinementParameters & parameters)
 {
-  return requested != -1 ? requested : DefaultResidualPasses(parameters);
+  return requested != AutomaticResidualPasses ? requested : DefaultResidualPasses(parameters);
 }
 
 std::string
