@@ -1,5 +1,5 @@
-add_subdirectory(CommandLine)
 add_subdirectory(Common)
+add_subdirectory(CommandLine)
 add_subdirectory(Metrics)
 add_subdirectory(Simulation)
 add_subdirectory(Registration)

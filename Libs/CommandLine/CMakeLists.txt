@@ -1,8 +1,7 @@
 # The XML-driven command-line layer of every module: description parsing, argument parsing, --help,
-# Slicer progress reporting and atomic outputs. Depends on pugixml only.
+# Slicer progress reporting. Depends on pugixml and on Common's atomic outputs.
 add_library(URAFTCommandLine STATIC
   src/uraftArguments.cxx
-  src/uraftAtomicOutput.cxx
   src/uraftModuleDescription.cxx
   src/uraftParameterValue.cxx
   src/uraftParseArguments.cxx
@@ -13,7 +12,7 @@ add_library(URAFTCommandLine STATIC
 target_include_directories(URAFTCommandLine
   PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
   PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
-target_link_libraries(URAFTCommandLine PRIVATE pugixml::pugixml)
+target_link_libraries(URAFTCommandLine PUBLIC URAFTCommon PRIVATE pugixml::pugixml)
 uraft_target_warnings(URAFTCommandLine)
 
 if(BUILD_TESTING)
@@ -22,8 +21,7 @@ if(BUILD_TESTING)
       test/uraftModuleDescriptionTest.cxx
       test/uraftParseArgumentsTest.cxx
       test/uraftRunModuleTest.cxx
-      test/uraftAtomicOutputTest.cxx
       test/uraftProgressReporterTest.cxx
     LIBRARIES URAFTCommandLine)
-  target_include_directories(URAFTCommandLineTests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/test)
+  target_include_directories(URAFTCommandLineTests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/test ${PROJECT_SOURCE_DIR}/Libs/Common/test)
 endif()

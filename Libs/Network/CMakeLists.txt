@@ -1,4 +1,5 @@
-# The U-RAFT network, its unsupervised losses and training, on LibTorch only (no ITK or VTK types).
+# The U-RAFT network and its inference, on LibTorch only (no ITK or VTK types): encoder, correlation, update
+# block, spatial transformer, model files. Training is in Libs/Training.
 add_library(URAFTNetwork STATIC
   src/uraftRAFTConfiguration.cxx
   src/uraftFeatureEncoder.cxx
@@ -9,14 +10,9 @@ add_library(URAFTNetwork STATIC
   src/uraftRAFT.cxx
   src/uraftImagePreprocessing.cxx
   src/uraftSpatialTransformer.cxx
-  src/uraftUnsupervisedLoss.cxx
-  src/uraftFeatureMatchingLoss.cxx
   src/uraftModelFile.cxx
-  src/uraftModelDiagnostics.cxx
   src/uraftInferencePrecision.cxx
-  src/uraftFlowEstimator.cxx
-  src/uraftTrainingSample.cxx
-  src/uraftTrainer.cxx)
+  src/uraftFlowEstimator.cxx)
 target_include_directories(URAFTNetwork PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
 target_include_directories(URAFTNetwork SYSTEM PUBLIC ${TORCH_INCLUDE_DIRS})
 target_link_libraries(URAFTNetwork PUBLIC ${TORCH_LIBRARIES})
@@ -27,13 +23,9 @@ if(BUILD_TESTING)
     SOURCES
       test/uraftRAFTTest.cxx
       test/uraftSpatialTransformerTest.cxx
-      test/uraftUnsupervisedLossTest.cxx
-      test/uraftFeatureMatchingLossTest.cxx
       test/uraftModelFileTest.cxx
-      test/uraftModelDiagnosticsTest.cxx
       test/uraftFlowEstimatorTest.cxx
       test/uraftImagePreprocessingTest.cxx
-      test/uraftTrainerTest.cxx
       test/uraftOnDemandCorrelationTest.cxx
     LIBRARIES URAFTNetwork)
 endif()

@@ -8,6 +8,7 @@ add_library(URAFTRegistrationLib STATIC
   src/uraftFieldRefinement.cxx
   src/uraftRefinementImages.cxx
   src/uraftTensorImageBridge.cxx
+  src/uraftURAFTSettings.cxx
   src/uraftVariationalRefinement.cxx)
 target_include_directories(URAFTRegistrationLib PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
@@ -19,7 +20,8 @@ if(BUILD_TESTING)
   set(URAFTRegistrationTests_SOURCES
     test/uraftDemonsRegistrationTest.cxx
     test/itkURAFTImageRegistrationFilterTest.cxx
-    test/uraftFieldRefinementTest.cxx)
+    test/uraftFieldRefinementTest.cxx
+    test/uraftURAFTSettingsTest.cxx)
   uraft_add_gtest(URAFTRegistrationTests
     SOURCES ${URAFTRegistrationTests_SOURCES}
     LIBRARIES URAFTRegistrationLib URAFTMetrics)

@@ -1,3 +1,4 @@
+add_subdirectory(Shared)
 add_subdirectory(SimulateRespiratoryUltrasound)
 add_subdirectory(URAFTRegistration)
 add_subdirectory(URAFTTrain)

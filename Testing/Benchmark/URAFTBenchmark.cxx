@@ -11,7 +11,7 @@
 #include "uraftFlowEstimator.h"
 #include "uraftModelFile.h"
 #include "uraftRegistrationMetrics.h"
-#include "uraftFieldRefinement.h"
+#include "uraftURAFTSettingsArguments.h"
 
 #include "itkMultiThreaderBase.h"
 
@@ -174,7 +174,7 @@ SetMethodThreads(int threads)
 Result
 Evaluate(const std::string & key, const MethodSettings & settings, const Dataset & dataset, bool warmStart)
 {
-  SetMethodThreads(settings.threads);
+  SetMethodThreads(settings.uraft.threads);
   auto method = CreateMethod(key, settings);
   Result result;
   result.method = key;
@@ -239,7 +239,7 @@ MemoryPoint
 MeasureForwardPass(int size, CorrelationMode mode, const std::filesystem::path & modelPath,
                    const MethodSettings & settings)
 {
-  SetMethodThreads(settings.threads);
+  SetMethodThreads(settings.uraft.threads);
   Model model;
   if (!modelPath.empty())
   {
@@ -251,11 +251,11 @@ MeasureForwardPass(int size, CorrelationMode mode, const std::filesystem::path &
     model.network = RAFT(RAFTConfiguration::For(RAFTVariant::Small));
     model.metadata.iterations = 12;
   }
-  FlowEstimator estimator(model, ParseDevice(settings.device));
-  estimator.SetPrecision(settings.precision);
+  FlowEstimator estimator(model, ParseDevice(settings.uraft.device));
+  estimator.SetPrecision(settings.uraft.precision);
   estimator.SetMemoryBudget(1e12);
   estimator.SetCorrelationMode(mode);
-  estimator.SetIterations(static_cast<int>(settings.iterations));
+  estimator.SetIterations(static_cast<int>(settings.uraft.iterations));
   torch::manual_seed(1);
   const auto fixed = torch::rand({ size, size }) * 255.0;
   const auto moving = torch::roll(fixed, { 3, -2 }, { 0, 1 });
@@ -307,17 +307,12 @@ RunBenchmark(cli::Arguments & a)
   const bool warmStart = a.GetBool("warmStart");
 
   MethodSettings settings;
-  settings.smallModel = a.HasValue("model") ? a.GetString("model") : std::string();
+  settings.uraft = cli::ReadURAFTSettings(a); // the device is checked where the networks load, in the forked runs
+  settings.uraft.threads = threads;
   settings.fullModel = a.HasValue("fullModel") ? std::filesystem::path(a.GetString("fullModel"))
                                                 : ShippedModelPath(ShippedFullModelFileName);
-  settings.iterations = static_cast<unsigned>(a.GetInt("iterations"));
-  settings.precision = ParseInferencePrecision(a.GetString("precision"));
-  settings.fieldRefinement = ParseFieldRefinementParameters(a.GetString("fieldRefinement"), a.GetString("disPreset"));
-  settings.networkScale = EffectiveNetworkScale(a.GetDouble("networkScale"), settings.fieldRefinement);
-  settings.residualPasses = EffectiveResidualPasses(a.GetInt("residualPasses"), settings.fieldRefinement);
-  settings.device = a.GetString("device"); // checked where the networks load, in the (forked) runs
-  settings.threads = threads;
   settings.scratchDirectory = output;
+  const URAFTSettings resolved = settings.uraft.Resolve();
 
   // Methods, in the report's order.
   auto requested = a.GetStringVector("methods");
@@ -358,15 +353,17 @@ RunBenchmark(cli::Arguments & a)
   context.settings.push_back("threads: " + std::to_string(threads) + " (ITK, LibTorch, OpenCV), each run in " +
                              (isolate ? "its own child process" : "this process"));
   context.settings.push_back(std::string("warm start in sequences: ") + (warmStart ? "on" : "off"));
-  context.settings.push_back("U-RAFT device: " + settings.device);
-  context.settings.push_back("U-RAFT refinement of the network's fields: " + Describe(settings.fieldRefinement));
-  context.settings.push_back("U-RAFT networks run at " + Fixed(settings.networkScale, 2) +
-                             " of the frames' resolution" + (a.GetDouble("networkScale") != 0.0 ? "" : " (the default)"));
-  context.settings.push_back("U-RAFT residual passes: " + std::to_string(settings.residualPasses) +
-                             (settings.residualPasses > 0 ? " at twice the frames' resolution" : "") +
-                             (a.GetInt("residualPasses") != AutomaticResidualPasses ? "" : " (the default)"));
+  context.settings.push_back("U-RAFT device: " + settings.uraft.device);
+  context.settings.push_back("U-RAFT refinement of the network's fields: " + Describe(settings.uraft.fieldRefinement));
+  const bool automaticScale = settings.uraft.networkScale == URAFTSettings::AutomaticNetworkScale;
+  context.settings.push_back("U-RAFT networks run at " + Fixed(resolved.networkScale, 2) +
+                             " of the frames' resolution" + (automaticScale ? " (the default)" : ""));
+  const bool automaticPasses = settings.uraft.residualPasses == URAFTSettings::AutomaticResidualPasses;
+  context.settings.push_back("U-RAFT residual passes: " + std::to_string(resolved.residualPasses) +
+                             (resolved.residualPasses > 0 ? " at twice the frames' resolution" : "") +
+                             (automaticPasses ? " (the default)" : ""));
   context.settings.push_back("U-RAFT precision: " + a.GetString("precision") +
-                             (settings.precision == InferencePrecision::Auto
+                             (settings.uraft.precision == InferencePrecision::Auto
                                 ? std::string(CPUHasNativeBFloat16() ? " (bfloat16: " : " (float32: no ") +
                                     "native bfloat16 on this CPU)"
                                 : std::string()));
@@ -503,7 +500,7 @@ RunBenchmark(cli::Arguments & a)
     const auto modelPath = SmallModelPath(settings);
     context.memoryCurveModel =
       modelPath.empty() ? "Untrained U-RAFT small network (no model file found; memory does not depend on the "
-                          "weights), " + std::to_string(settings.iterations > 0 ? settings.iterations : 12) +
+                          "weights), " + std::to_string(settings.uraft.iterations > 0 ? settings.uraft.iterations : 12) +
                             " iterations, one frame pair, " + std::to_string(threads) + " threads."
                         : "Model " + modelPath.string() + ", one frame pair, " + std::to_string(threads) +
                             " threads; peak = VmHWM above the resident size before the pass.";

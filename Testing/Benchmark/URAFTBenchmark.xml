@@ -51,7 +51,7 @@
       <description><![CDATA[Refinement iterations of the networks; 0 uses each model's default, and one iteration for the frames of a sequence that start from the previous frame's field (as RespiratoryMotionCompensation).]]></description>
       <longflag>iterations</longflag>
       <default>0</default>
-      <constraints><minimum>0</minimum><maximum>100</maximum><step>1</step></constraints>
+      <constraints><minimum>0</minimum><maximum>10000</maximum><step>1</step></constraints>
     </integer>
     <string-enumeration>
       <name>device</name>
@@ -72,6 +72,13 @@
       <element>float32</element>
       <element>bfloat16</element>
     </string-enumeration>
+    <boolean>
+      <name>skipZeroMotionCalibration</name>
+      <label>Skip the zero-motion calibration</label>
+      <description><![CDATA[Do not subtract the networks' estimate for the fixed image registered to itself.]]></description>
+      <longflag>skipZeroMotionCalibration</longflag>
+      <default>false</default>
+    </boolean>
     <boolean>
       <name>warmStart</name>
       <label>Warm start</label>
@@ -102,7 +109,7 @@
     <double>
       <name>networkScale</name>
       <label>Network scale</label>
-      <description><![CDATA[The fraction of the frames' resolution at which the networks run; their fields are interpolated back before the refinement. 0 (the default) is the pipeline's choice (uraft::DefaultNetworkScale): one half with a refinement, 1 with --fieldRefinement none.]]></description>
+      <description><![CDATA[The fraction of the frames' resolution at which the networks run; their fields are interpolated back before the refinement. 0 (the default) is the pipeline's choice: one half with a refinement, full resolution with --fieldRefinement none.]]></description>
       <longflag>networkScale</longflag>
       <default>0</default>
       <constraints><minimum>0</minimum><maximum>1</maximum><step>0.05</step></constraints>
@@ -110,7 +117,7 @@
     <integer>
       <name>residualPasses</name>
       <label>Residual passes</label>
-      <description><![CDATA[Passes of the networks on what their fields leave, each at twice the frames' resolution (uraft::FlowEstimator::SetResidualPasses). -1 (the default) is the pipeline's choice (uraft::DefaultResidualPasses): none with a refinement, 2 with --fieldRefinement none.]]></description>
+      <description><![CDATA[Passes of the networks on what their fields leave, each seeing the frames at twice their resolution. -1 (the default) is the pipeline's choice: none with a refinement, two with --fieldRefinement none.]]></description>
       <longflag>residualPasses</longflag>
       <default>-1</default>
       <constraints><minimum>-1</minimum><maximum>8</maximum><step>1</step></constraints>

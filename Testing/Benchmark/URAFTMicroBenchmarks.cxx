@@ -294,7 +294,7 @@ Sequence(benchmark::State & state)
   model.metadata.iterations = 12;
   CompensationParameters parameters;
   parameters.flowEstimator = std::make_shared<FlowEstimator>(model);
-  parameters.threads = Threads;
+  parameters.uraft.threads = Threads;
   parameters.parallelFrames = static_cast<unsigned>(state.range(1));
   for (auto _ : state)
   {

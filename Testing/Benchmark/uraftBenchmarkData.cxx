@@ -1,5 +1,6 @@
 #include "uraftBenchmarkData.h"
 
+#include "uraftFrameWarp.h"
 #include "uraftRespiratorySimulation.h"
 #include "uraftSequenceIO.h"
 #include "uraftUltrasoundSimulator.h"
@@ -10,10 +11,8 @@
 #include "itkDiscreteGaussianImageFilter.h"
 #include "itkImageRegionConstIteratorWithIndex.h"
 #include "itkImageRegionIterator.h"
-#include "itkLinearInterpolateImageFunction.h"
 #include "itkRegionOfInterestImageFilter.h"
 #include "itkResampleImageFilter.h"
-#include "itkWarpImageFilter.h"
 
 #include <algorithm>
 #include <cmath>
@@ -51,21 +50,6 @@ InRegion(const itk::Index<2> & index, const itk::ImageRegion<2> & region, const 
     return false;
   }
   return metricRegion.mask == nullptr || metricRegion.mask->GetPixel(index) != 0;
-}
-
-ImageType::Pointer
-Warp(const ImageType * image, const DisplacementFieldType * field)
-{
-  auto warp = itk::WarpImageFilter<ImageType, ImageType, DisplacementFieldType>::New();
-  warp->SetInput(image);
-  warp->SetDisplacementField(field);
-  warp->SetOutputParametersFromImage(field);
-  warp->SetInterpolator(itk::LinearInterpolateImageFunction<ImageType, double>::New());
-  warp->SetEdgePaddingValue(0.0f);
-  warp->Update();
-  ImageType::Pointer output = warp->GetOutput();
-  output->DisconnectPipeline();
-  return output;
 }
 
 /** Bounding box of the imaged area: rows and columns where enough pixels of the frames' maximum are non-dark. */
@@ -291,7 +275,7 @@ RecordingDataset(const std::filesystem::path & file, const RecordingSettings & s
     auto truth = MakeRandomSmoothDisplacement(
       frame, settings.maximumDisplacement * spacing, settings.correlationLength * spacing, pairSeed);
     // fixed(x) = frame(x + u(x)): the moving image is the frame itself, with new speckle noise and another gain.
-    ImageType::Pointer fixed = Warp(frame, truth);
+    ImageType::Pointer fixed = WarpFrame(frame, truth);
     ImageType::Pointer moving = DecorrelateSpeckle(frame, settings.speckleDecorrelation, settings.gain, pairSeed + 1);
     dataset.pairs.push_back({ fixed, moving, truth });
   }

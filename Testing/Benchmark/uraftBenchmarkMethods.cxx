@@ -5,7 +5,7 @@
 #include "uraftImageIO.h"
 #include "uraftModelFile.h"
 #include "uraftTensorImageBridge.h"
-#include "uraftFieldRefinement.h"
+#include "uraftFieldRefiner.h"
 
 #include <opencv2/core.hpp>
 #include <opencv2/video/tracking.hpp>
@@ -89,28 +89,28 @@ class URAFTMethod : public Method
 {
 public:
   URAFTMethod(const std::filesystem::path & model, RAFTVariant variant, const MethodSettings & settings)
-    : m_Estimator(LoadModel(model), ParseDevice(settings.device))
-    , m_Settings(settings)
+    : m_Estimator(LoadModel(model), ParseDevice(settings.uraft.device))
+    , m_Settings(settings.uraft)
+    , m_Refiner(CreateFieldRefiner(settings.uraft.fieldRefinement))
   {
     if (m_Estimator.GetModel().metadata.variant != variant)
     {
       throw std::runtime_error(model.string() + " holds a " + ToString(m_Estimator.GetModel().metadata.variant) +
                                " network, not a " + ToString(variant) + " one");
     }
-    m_Estimator.SetPrecision(settings.precision);
-    m_Estimator.SetNetworkScale(settings.networkScale);
-    m_Estimator.SetResidualPasses(settings.residualPasses);
-    SetNumberOfThreads(settings.threads);
+    SetNumberOfThreads(m_Settings.threads);
   }
 
   DisplacementFieldType::Pointer Register(const RegistrationPair & pair, const DisplacementFieldType * initial) override
   {
     // A sequence's pairs share one fixed image: FlowEstimator::Estimate encodes it once.
     const torch::Tensor start = initial ? DisplacementFieldToFlow(initial) : torch::Tensor();
-    m_Estimator.SetIterations(
-      static_cast<int>(initial && m_Settings.iterations == 0 ? m_Settings.warmStartIterations : m_Settings.iterations));
+    m_Settings.ApplyTo(m_Estimator, initial != nullptr);
     auto flow = m_Estimator.Estimate(ImageToTensor(pair.fixed), ImageToTensor(pair.moving), start);
-    flow = RefineFlow(pair.fixed, pair.moving, flow, m_Settings.fieldRefinement); // as the filter (one grid here)
+    if (m_Refiner)
+    {
+      flow = m_Refiner->Refine(pair.fixed, pair.moving, flow); // as the filter (one grid here)
+    }
     return FlowToDisplacementField(flow, pair.fixed);
   }
 
@@ -118,7 +118,8 @@ public:
 
 private:
   FlowEstimator m_Estimator;
-  MethodSettings m_Settings;
+  URAFTSettings m_Settings;
+  std::shared_ptr<const FieldRefiner> m_Refiner;
 };
 
 class DemonsMethod : public Method
@@ -186,7 +187,7 @@ public:
   ElastixMethod(const MethodSettings & settings)
     : m_Elastix(FindExecutable("elastix"))
     , m_Transformix(FindExecutable("transformix"))
-    , m_Threads(settings.threads)
+    , m_Threads(settings.uraft.threads)
   {
     auto base = settings.scratchDirectory.empty() ? std::filesystem::temp_directory_path() : settings.scratchDirectory;
     m_Folder = base / ("uraft-benchmark-elastix-" + std::to_string(::getpid()));
@@ -314,9 +315,10 @@ FindExecutable(const std::string & name)
 std::filesystem::path
 SmallModelPath(const MethodSettings & settings)
 {
-  if (!settings.smallModel.empty())
+  const std::filesystem::path small = settings.uraft.modelFileName;
+  if (!small.empty())
   {
-    return std::filesystem::is_regular_file(settings.smallModel) ? settings.smallModel : std::filesystem::path();
+    return std::filesystem::is_regular_file(small) ? small : std::filesystem::path();
   }
   try
   {
@@ -333,9 +335,10 @@ Unavailability(const std::string & key, const MethodSettings & settings)
 {
   if (key == "uraftSmall")
   {
-    if (!settings.smallModel.empty() && !std::filesystem::is_regular_file(settings.smallModel))
+    const std::filesystem::path small = settings.uraft.modelFileName;
+    if (!small.empty() && !std::filesystem::is_regular_file(small))
     {
-      return "model file " + settings.smallModel.string() + " does not exist";
+      return "model file " + small.string() + " does not exist";
     }
     return SmallModelPath(settings).empty() ? "no model (the shipped model is missing; give --model)" : "";
   }

@@ -2,8 +2,7 @@
 #define uraftBenchmarkMethods_h
 
 #include "uraftBenchmarkData.h"
-#include "uraftFieldRefinement.h"
-#include "uraftInferencePrecision.h"
+#include "uraftURAFTSettings.h"
 
 #include <filesystem>
 #include <memory>
@@ -27,16 +26,10 @@ std::string MethodLabel(const std::string & key);
 
 struct MethodSettings
 {
-  std::filesystem::path smallModel; ///< empty: the shipped model
-  std::filesystem::path fullModel;  ///< empty: uraftFull is not available
-  unsigned iterations = 0;          ///< U-RAFT refinement iterations (0: the model's, or warmStartIterations)
-  unsigned warmStartIterations = 1; ///< U-RAFT iterations from a warm start when `iterations` is 0 (as the pipeline)
-  FieldRefinementParameters fieldRefinement; ///< of U-RAFT's fields, as the pipeline
-  InferencePrecision precision = InferencePrecision::Auto; ///< of the U-RAFT networks
-  double networkScale = 1.0;                               ///< of the U-RAFT networks (FlowEstimator::SetNetworkScale)
-  int residualPasses = 0;                                  ///< of the U-RAFT networks (FlowEstimator::SetResidualPasses)
-  std::string device = "cpu";                              ///< where the U-RAFT networks run (uraft::ParseDevice)
-  int threads = 2;
+  /** Of both U-RAFT networks, as the pipeline's; its modelFileName is uraftSmall's (empty: the shipped model), its
+   *  threads every method's. */
+  URAFTSettings uraft;
+  std::filesystem::path fullModel; ///< empty: uraftFull is not available
   std::filesystem::path scratchDirectory; ///< for elastix's files
 };
 
@@ -44,7 +37,7 @@ struct MethodSettings
  *  nor OpenCV, so that child processes forked afterwards start clean. */
 std::string Unavailability(const std::string & key, const MethodSettings & settings);
 
-/** The model file uraftSmall uses (settings.smallModel or the shipped one); empty when there is none. */
+/** The model file uraftSmall uses (settings.uraft.modelFileName or the shipped one); empty when there is none. */
 std::filesystem::path SmallModelPath(const MethodSettings & settings);
 
 /** One registration method. Register returns the field on the fixed grid, in mm, fixed(x) ~ moving(x + u(x)). */

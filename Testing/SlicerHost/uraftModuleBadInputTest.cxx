@@ -434,7 +434,9 @@ TEST(SimulateRespiratoryUltrasoundBadInput, UnsupportedOutputFormat)
   REQUIRE_MODULE("SimulateRespiratoryUltrasound");
   Case c(*module);
   c.commandLine.Set("outputSequence", (c.folder.Out() / "sequence.xyz").string());
-  EXPECT_TRUE(FailsCleanly(*module, c.Run(), c.folder, 1));
+  const ProcessResult result = c.Run();
+  EXPECT_TRUE(FailsCleanly(*module, result, c.folder, 2)); // refused from the description, before any work
+  EXPECT_EQ(ParseProgress(result.out).starts, 0) << "work started before the outputs were checked";
 }
 
 TEST(SimulateRespiratoryUltrasoundBadInput, TinyImages)

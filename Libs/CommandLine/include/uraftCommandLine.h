@@ -48,6 +48,9 @@ public:
   void SetReturnValue(std::string_view name, double value);
   const std::map<std::string, std::string> & ReturnValues() const { return m_ReturnValues; }
 
+  /** Gives a parameter another value: RunModule points each output file at its temporary file. */
+  void Redirect(std::string_view name, std::string value);
+
 private:
   const ParameterDescription & Declared(std::string_view name) const;
 
@@ -61,15 +64,28 @@ private:
  *  enumerations. Throws UsageError with a one-line message. Does not handle the standard flags below. */
 Arguments ParseArguments(const ModuleDescription & description, const std::vector<std::string> & args);
 
+/** When a module's output files move into place. */
+enum class OutputCommit
+{
+  /** Every output file is written to a temporary file, and all of them are moved into place only once the module
+   *  succeeded; should any fail, none is left behind. */
+  AllAtTheEnd,
+  /** The module writes its outputs where they are named, each atomically, as it goes (a training's log and
+   *  checkpoints, which a long run writes and a resumed one reads). */
+  AsWritten
+};
+
 /** Runs a command-line module described by `xml`:
  *  - `--help`/`-h` prints the usage, `--xml` prints the description, `--version` the module's version; all exit 0;
  *  - `--echo` prints the parsed arguments, `--returnparameterfile FILE` receives `name = value` lines for the
  *    return parameters, `--processinformationaddress ADDR` is accepted and ignored;
- *  - every output path given is checked writable before `body` runs;
+ *  - every output path given is checked writable, and its extension against the description's fileExtensions,
+ *    before `body` runs; output files are committed as `commit` says;
  *  - a UsageError gives `<executable>: error: <message>` on stderr and exit code 2; any other exception
  *    (std::exception, including itk::ExceptionObject) gives a one-line error and exit code 1. Nothing aborts.
  *  Returns the process exit code. */
-int RunModule(std::string_view xml, int argc, char * argv[], const std::function<int(Arguments &)> & body);
+int RunModule(std::string_view xml, int argc, char * argv[], const std::function<int(Arguments &)> & body,
+              OutputCommit commit = OutputCommit::AllAtTheEnd);
 
 } // namespace uraft::cli
 

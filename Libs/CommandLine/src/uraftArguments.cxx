@@ -39,6 +39,11 @@ const ParameterDescription & Arguments::Declared(std::string_view name) const
   return *parameter;
 }
 
+void Arguments::Redirect(std::string_view name, std::string value)
+{
+  m_Values[Declared(name).name] = std::move(value);
+}
+
 bool Arguments::WasGiven(std::string_view name) const
 {
   Declared(name);

@@ -3,10 +3,13 @@
 #include "uraftAtomicOutput.h"
 #include "uraftText.h"
 
+#include <algorithm>
+#include <cctype>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
 #include <optional>
+#include <sstream>
 
 namespace uraft::cli
 {
@@ -80,6 +83,41 @@ StandardOptions SplitStandardOptions(const std::vector<std::string> & args)
   return options;
 }
 
+std::vector<std::string> PathsOf(const Arguments & arguments, const ParameterDescription & parameter)
+{
+  return parameter.multiple ? arguments.GetStringVector(parameter.name)
+                            : std::vector{ arguments.GetString(parameter.name) };
+}
+
+std::string Lowercase(std::string text)
+{
+  std::transform(text.begin(), text.end(), text.begin(), [](unsigned char c) { return std::tolower(c); });
+  return text;
+}
+
+// The description's fileExtensions (".mha,.nrrd") name the formats the module writes.
+void CheckExtension(const ParameterDescription & parameter, const std::filesystem::path & path)
+{
+  if (parameter.fileExtensions.empty())
+  {
+    return;
+  }
+  const std::string name = Lowercase(path.filename().string());
+  std::istringstream extensions(parameter.fileExtensions);
+  for (std::string extension; std::getline(extensions, extension, ',');)
+  {
+    extension = Lowercase(Trim(extension));
+    if (!extension.empty() && name.size() > extension.size() &&
+        name.compare(name.size() - extension.size(), extension.size(), extension) == 0)
+    {
+      return;
+    }
+  }
+  const std::string option = parameter.longflag.empty() ? parameter.name : "--" + parameter.longflag;
+  throw UsageError(option + " " + path.string() + ": unsupported file type (use one of " + parameter.fileExtensions +
+                   ")");
+}
+
 // Checks every output before any work, so a long run never fails at its very end for a bad path.
 void CheckOutputs(const Arguments & arguments, const std::optional<std::string> & returnParameterFile)
 {
@@ -89,9 +127,7 @@ void CheckOutputs(const Arguments & arguments, const std::optional<std::string> 
     {
       continue;
     }
-    const std::vector<std::string> paths = parameter->multiple ? arguments.GetStringVector(parameter->name)
-                                                               : std::vector{ arguments.GetString(parameter->name) };
-    for (const std::filesystem::path path : paths)
+    for (const std::filesystem::path path : PathsOf(arguments, *parameter))
     {
       if (parameter->tag == "directory" && std::filesystem::is_directory(path))
       {
@@ -104,6 +140,7 @@ void CheckOutputs(const Arguments & arguments, const std::optional<std::string> 
       else
       {
         CheckWritable(path);
+        CheckExtension(*parameter, path);
       }
     }
   }
@@ -125,26 +162,40 @@ void Echo(const Arguments & arguments)
   std::cout.flush();
 }
 
-void WriteReturnParameters(const Arguments & arguments, const std::filesystem::path & file)
+void WriteReturnParameters(const Arguments & arguments, AtomicOutput & output)
 {
-  AtomicOutput output(file);
+  std::ofstream stream(output.TemporaryPath());
+  for (const ParameterDescription * parameter : arguments.Description().Parameters())
   {
-    std::ofstream stream(output.TemporaryPath());
-    for (const ParameterDescription * parameter : arguments.Description().Parameters())
+    const auto value = arguments.ReturnValues().find(parameter->name);
+    if (value != arguments.ReturnValues().end())
     {
-      const auto value = arguments.ReturnValues().find(parameter->name);
-      if (value != arguments.ReturnValues().end())
-      {
-        stream << parameter->name << " = " << OneLine(value->second) << "\n";
-      }
-    }
-    stream.close();
-    if (!stream)
-    {
-      throw std::runtime_error("cannot write " + file.string());
+      stream << parameter->name << " = " << OneLine(value->second) << "\n";
     }
   }
-  output.Commit();
+  stream.close();
+  if (!stream)
+  {
+    throw std::runtime_error("cannot write " + output.Target().string());
+  }
+}
+
+// Points every output file at a temporary file of the group (folders are the module's to fill).
+void RedirectOutputFiles(Arguments & arguments, AtomicOutputGroup & outputs)
+{
+  for (const ParameterDescription * parameter : arguments.Description().Parameters())
+  {
+    if (!parameter->IsOutputPath() || parameter->tag == "directory" || !arguments.HasValue(parameter->name))
+    {
+      continue;
+    }
+    std::string temporaries;
+    for (const std::string & path : PathsOf(arguments, *parameter))
+    {
+      temporaries += (temporaries.empty() ? "" : ",") + outputs.Add(path).TemporaryPath().string();
+    }
+    arguments.Redirect(parameter->name, temporaries);
+  }
 }
 
 int Fail(const std::string & executable, std::string_view message, int exitCode) noexcept
@@ -163,7 +214,7 @@ int Fail(const std::string & executable, std::string_view message, int exitCode)
 }
 
 int Run(std::string_view xml, const std::string & executable, const std::vector<std::string> & args,
-        const std::function<int(Arguments &)> & body)
+        const std::function<int(Arguments &)> & body, OutputCommit commit)
 {
   StandardOptions options = SplitStandardOptions(args);
   // The XML is printed before it is parsed: it is what a host reads to discover the module.
@@ -192,18 +243,28 @@ int Run(std::string_view xml, const std::string & executable, const std::vector<
   {
     Echo(arguments);
   }
+  AtomicOutputGroup outputs;
+  if (commit == OutputCommit::AllAtTheEnd)
+  {
+    RedirectOutputFiles(arguments, outputs);
+  }
   const int exitCode = body(arguments);
   std::cout.flush();
-  if (exitCode == 0 && options.returnParameterFile)
+  if (exitCode == 0)
   {
-    WriteReturnParameters(arguments, *options.returnParameterFile);
+    if (options.returnParameterFile)
+    {
+      WriteReturnParameters(arguments, outputs.Add(*options.returnParameterFile));
+    }
+    outputs.Commit();
   }
   return exitCode;
 }
 
 } // namespace
 
-int RunModule(std::string_view xml, int argc, char * argv[], const std::function<int(Arguments &)> & body)
+int RunModule(std::string_view xml, int argc, char * argv[], const std::function<int(Arguments &)> & body,
+              OutputCommit commit)
 {
   std::string executable = "module";
   try
@@ -217,7 +278,7 @@ int RunModule(std::string_view xml, int argc, char * argv[], const std::function
     {
       args.emplace_back(argv[i] ? argv[i] : "");
     }
-    const int exitCode = Run(xml, executable, args, body);
+    const int exitCode = Run(xml, executable, args, body, commit);
     std::cout.flush();
     return exitCode;
   }

@@ -3,6 +3,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <fstream>
 #include <iostream>
 #include <sstream>
@@ -246,4 +247,114 @@ TEST(CommandLineRunModule, RejectsReadOnlyFolder)
   EXPECT_EQ(run.exitCode, 1);
   EXPECT_FALSE(run.bodyCalled);
   EXPECT_NE(run.err.find("Permission denied"), std::string::npos) << run.err;
+}
+
+namespace
+{
+// Every entry of a folder, hidden ones included.
+std::vector<std::string> Entries(const std::filesystem::path & folder)
+{
+  std::vector<std::string> names;
+  for (const auto & entry : std::filesystem::recursive_directory_iterator(folder))
+  {
+    names.push_back(std::filesystem::relative(entry.path(), folder).string());
+  }
+  std::sort(names.begin(), names.end());
+  return names;
+}
+} // namespace
+
+TEST(CommandLineRunModule, OutputsAreWrittenToTemporariesAndAppearOnlyAtTheEnd)
+{
+  const ScopedTemporaryFolder folder("temporaries");
+  const auto warped = folder.Path() / "w.mha";
+  const ModuleRun run = RunTestModule({ "a.mha", "b.mha", "--warped", warped.string() }, [&](Arguments & a) {
+    EXPECT_NE(std::filesystem::path(a.GetString("warpedImage")), warped);
+    EXPECT_EQ(std::filesystem::path(a.GetString("warpedImage")).filename(), "w.mha"); // writers choose by extension
+    std::ofstream(a.GetString("warpedImage")) << "image";
+    EXPECT_FALSE(std::filesystem::exists(warped));
+    return 0;
+  });
+  EXPECT_EQ(run.exitCode, 0) << run.err;
+  EXPECT_EQ(ReadFile(warped), "image");
+  EXPECT_EQ(Entries(folder.Path()), std::vector<std::string>{ "w.mha" });
+}
+
+TEST(CommandLineRunModule, AFailingOutputLeavesNoOutputOfTheRun)
+{
+  // The module writes its outputs one by one; each in turn fails (the writer throws), after the ones before it
+  // were written. Nothing of the run may remain, hidden temporaries included.
+  const std::vector<std::string> outputs{ "outputTransform", "warpedImage", "metricsTable" };
+  for (std::size_t failing = 0; failing <= outputs.size(); ++failing)
+  {
+    const ScopedTemporaryFolder folder("all-or-nothing-" + std::to_string(failing));
+    const ModuleRun run = RunTestModule(
+      { "a.mha", "b.mha", "-t", (folder.Path() / "t.h5").string(), "--warped", (folder.Path() / "w.mha").string(),
+        "--metrics", (folder.Path() / "m.csv").string(), "--returnparameterfile",
+        (folder.Path() / "return.txt").string() },
+      [&](Arguments & a) {
+        for (std::size_t i = 0; i < outputs.size(); ++i)
+        {
+          if (i == failing)
+          {
+            throw std::runtime_error("cannot write " + a.GetString(outputs[i]));
+          }
+          std::ofstream(a.GetString(outputs[i])) << outputs[i];
+        }
+        a.SetReturnValue("frameCount", 3.0);
+        return 0;
+      });
+    if (failing < outputs.size())
+    {
+      EXPECT_EQ(run.exitCode, 1) << failing;
+      EXPECT_EQ(Entries(folder.Path()), std::vector<std::string>{}) << "output " << outputs[failing] << " failed";
+    }
+    else
+    {
+      EXPECT_EQ(run.exitCode, 0) << run.err;
+      EXPECT_EQ(Entries(folder.Path()), (std::vector<std::string>{ "m.csv", "return.txt", "t.h5", "w.mha" }));
+    }
+  }
+
+  // A body that reports failure by its exit code leaves nothing either.
+  const ScopedTemporaryFolder folder("all-or-nothing-exit-code");
+  const ModuleRun run = RunTestModule({ "a.mha", "b.mha", "--warped", (folder.Path() / "w.mha").string() },
+                                      [&](Arguments & a) {
+                                        std::ofstream(a.GetString("warpedImage")) << "image";
+                                        return 3;
+                                      });
+  EXPECT_EQ(run.exitCode, 3);
+  EXPECT_EQ(Entries(folder.Path()), std::vector<std::string>{});
+}
+
+TEST(CommandLineRunModule, RejectsAnUnsupportedOutputExtensionBeforeWork)
+{
+  const ScopedTemporaryFolder folder("extension");
+  const auto table = folder.Path() / "m.xyz";
+  const ModuleRun run = RunTestModule({ "a.mha", "b.mha", "--metrics", table.string() });
+  EXPECT_EQ(run.exitCode, 2);
+  EXPECT_FALSE(run.bodyCalled);
+  ExpectOneErrorLine(run, "--metrics " + table.string() + ": unsupported file type (use one of .csv,.tsv)");
+  EXPECT_EQ(Entries(folder.Path()), std::vector<std::string>{});
+  // Extensions compare without case; an output without fileExtensions takes any name.
+  EXPECT_EQ(RunTestModule({ "a.mha", "b.mha", "--metrics", (folder.Path() / "M.CSV").string(), "--warped",
+                            (folder.Path() / "w.anything").string() })
+              .exitCode,
+            0);
+}
+
+TEST(CommandLineRunModule, OutputsWrittenAsTheModuleGoesStayWhereTheyAreNamed)
+{
+  const ScopedTemporaryFolder folder("as-written");
+  const auto warped = folder.Path() / "w.mha";
+  std::string args[] = { "/opt/uraft/bin/TestRegistration", "a.mha", "b.mha", "--warped", warped.string() };
+  char * argv[] = { args[0].data(), args[1].data(), args[2].data(), args[3].data(), args[4].data(), nullptr };
+  const int exitCode = RunModule(
+    TestModuleXML, 5, argv,
+    [&](Arguments & a) {
+      EXPECT_EQ(std::filesystem::path(a.GetString("warpedImage")), warped);
+      return 0;
+    },
+    uraft::cli::OutputCommit::AsWritten);
+  EXPECT_EQ(exitCode, 0);
 }

@@ -1,10 +1,7 @@
 #ifndef uraftTestModule_h
 #define uraftTestModule_h
 
-#include <filesystem>
-#include <string>
-#include <system_error>
-#include <unistd.h>
+#include "uraftScopedTemporaryFolder.h"
 
 // A realistic module description using every parameter kind the library knows.
 inline constexpr const char * TestModuleXML = R"XML(<?xml version="1.0" encoding="utf-8"?>
@@ -56,7 +53,7 @@ inline constexpr const char * TestModuleXML = R"XML(<?xml version="1.0" encoding
       <channel>output</channel>
       <longflag>workDirectory</longflag>
     </directory>
-    <table>
+    <table fileExtensions=".csv,.tsv">
       <name>metricsTable</name>
       <channel>output</channel>
       <longflag>metrics</longflag>
@@ -175,27 +172,5 @@ inline constexpr const char * TestModuleXML = R"XML(<?xml version="1.0" encoding
   </parameters>
 </executable>
 )XML";
-
-/** A fresh folder under the system temporary folder, removed at the end of the test. */
-class ScopedTemporaryFolder
-{
-public:
-  explicit ScopedTemporaryFolder(const std::string & name)
-    : m_Path(std::filesystem::temp_directory_path() /
-             ("uraft-cli-" + name + "-" + std::to_string(::getpid())))
-  {
-    std::filesystem::remove_all(m_Path);
-    std::filesystem::create_directories(m_Path);
-  }
-  ~ScopedTemporaryFolder()
-  {
-    std::error_code ignored;
-    std::filesystem::remove_all(m_Path, ignored);
-  }
-  const std::filesystem::path & Path() const { return m_Path; }
-
-private:
-  std::filesystem::path m_Path;
-};
 
 #endif

@@ -2,11 +2,11 @@
 #define uraftMotionCompensation_h
 
 #include "uraftDemonsRegistration.h"
-#include "uraftFieldRefinement.h"
+#include "uraftFrameWarp.h"
 #include "uraftImageTypes.h"
-#include "uraftInferencePrecision.h"
 #include "uraftMetricRegion.h"
 #include "uraftRespiratorySpectrum.h"
+#include "uraftURAFTSettings.h"
 
 #include <cstddef>
 #include <functional>
@@ -42,36 +42,15 @@ struct CompensationParameters
   /** Index of the frame every other frame is registered to. */
   std::size_t referenceFrame = 0;
 
-  /** uraft: the model file; empty uses the shipped model (DefaultModelPath). Ignored when flowEstimator is set. */
-  std::string modelFileName;
-  /** uraft: a loaded network, shared by every frame's filter (loaded once from modelFileName when null). */
+  /** uraft: every setting of the network's registration of a frame (itk::URAFTImageRegistrationFilter::SetSettings);
+   *  its threads are also the threads the frames are registered on. Frames started from a neighbour's field run
+   *  its warmStartIterations. */
+  URAFTSettings uraft;
+  /** uraft: a loaded network, shared by every frame's filter (loaded once from uraft.modelFileName when null). */
   std::shared_ptr<FlowEstimator> flowEstimator;
-  /** uraft: refinement iterations of every frame (0: the model's default, and warmStartIterations for the frames
-   *  that start from a neighbour's field); demons: iterations at every pyramid level (0: demons.iterations). */
-  unsigned int iterations = 0;
-  /** uraft, when `iterations` is 0: refinement iterations of a frame that starts from its neighbour's field
-   *  (0: the model's default). From a warm start the shipped model is as accurate after one iteration as after
-   *  twelve, at a quarter of the time (Docs/Results.md). */
-  unsigned int warmStartIterations = 1;
-  /** uraft: subtract the network's estimate for the reference registered to itself from every frame's
-   *  (itk::URAFTImageRegistrationFilter::SetZeroMotionCalibration). */
-  bool zeroMotionCalibration = true;
-  /** uraft: how each network field is refined at full resolution, and the settings
-   *  (itk::URAFTImageRegistrationFilter::SetFieldRefinementParameters). */
-  FieldRefinementParameters fieldRefinement;
-  /** uraft: arithmetic of the network (itk::URAFTImageRegistrationFilter::SetPrecision). */
-  InferencePrecision precision = InferencePrecision::Auto;
-  /** uraft: the fraction of the frames' resolution at which the network runs; 0: DefaultNetworkScale, one half
-   *  with a refinement (itk::URAFTImageRegistrationFilter::SetNetworkScale). */
-  double networkScale = 0.0;
-  /** uraft: residual passes of the network; AutomaticResidualPasses: DefaultResidualPasses, none with a refinement
-   *  (itk::URAFTImageRegistrationFilter::SetResidualPasses). */
-  int residualPasses = AutomaticResidualPasses;
-  /** uraft: LibTorch threads (0: all cores). The demons use ITK's global default number of threads. */
-  int threads = 0;
-  /** Frames registered at once, each on threads / parallelFrames of LibTorch's threads (at least one). The frames,
-   *  in the order below, are split into this many consecutive runs, one per thread; the first frame of each run
-   *  starts from zero. 0 (the default): for U-RAFT on the CPU one frame per thread, up to 8 at once (one 256 x 256
+  /** Frames registered at once, each on uraft.threads / parallelFrames of LibTorch's threads (at least one). The
+   *  frames, in the order below, are split into this many consecutive runs, one per thread; the first frame of each
+   *  run starts from zero. 0 (the default): for U-RAFT on the CPU one frame per thread, up to 8 at once (one 256 x 256
    *  frame keeps two cores only partly busy: its small convolutions and the refinement's patch search do not
    *  divide well); one at a time for U-RAFT on a GPU and for the demons, which spread each frame over ITK's threads. */
   unsigned int parallelFrames = 0;
@@ -79,7 +58,8 @@ struct CompensationParameters
    *  for the first frame of each run, see parallelFrames): respiratory motion changes little between frames, so this
    *  speeds up convergence and avoids local minima. */
   bool warmStart = true;
-  /** Settings of the demons methods (the variant is taken from `method`). */
+  /** Settings of the demons methods (the variant is taken from `method`); they use ITK's global default number of
+   *  threads. */
   DemonsParameters demons;
 
   /** Register the compensated frames to the reference again to measure the residual motion. */
@@ -122,14 +102,8 @@ using CompensationProgressCallback = std::function<void(const CompensationProgre
 DisplacementFieldSequence RegisterSequence(const ImageSequence & sequence, const CompensationParameters & parameters,
                                            const std::function<void(std::size_t, std::size_t)> & callback = {});
 
-/** The frame warped onto the field's grid: out(x) = frame(x + u(x)) (itk::WarpImageFilter, linear, 0 outside). */
-ImageType::Pointer WarpFrame(const ImageType * frame, const DisplacementFieldType * field);
-
 /** Every frame warped with its field: the motion-compensated sequence, on the fields' grid, same time stamps. */
 ImageSequence WarpSequence(const ImageSequence & sequence, const DisplacementFieldSequence & fields);
-
-/** Net displacement d(x) = ||u(x)|| (mm), on the field's grid. */
-ImageType::Pointer NetDisplacement(const DisplacementFieldType * field);
 
 /** Mean of ||u_i(x)|| over the region, for every field. */
 std::vector<double> MeanDisplacementPerFrame(const DisplacementFieldSequence & fields, const MetricRegion & region = {});

@@ -77,6 +77,10 @@ Spectrum ComputeSpectrum(const std::vector<double> & signal, double sampleRate,
 std::vector<double> ResampleUniformly(const std::vector<double> & times, const std::vector<double> & values,
                                       double sampleRate);
 
+/** Whether samples at these times need ResampleUniformly at sampleRate: some step is more than 10 % off 1 /
+ *  sampleRate, and the times increase (samples with unordered time stamps are taken as uniform). */
+bool NeedsUniformResampling(const std::vector<double> & times, double sampleRate);
+
 /** How a displacement-field sequence is reduced to one respiratory signal. */
 enum class RespiratorySignalMethod
 {

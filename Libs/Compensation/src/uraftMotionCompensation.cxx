@@ -7,10 +7,8 @@
 
 #include "itkImageRegionConstIterator.h"
 #include "itkImageRegionIterator.h"
-#include "itkLinearInterpolateImageFunction.h"
 #include "itkMultiThreaderBase.h"
 #include "itkVectorLinearInterpolateImageFunction.h"
-#include "itkWarpImageFilter.h"
 
 #include <algorithm>
 #include <atomic>
@@ -76,18 +74,12 @@ public:
   FrameRegistration(const ImageType * reference, const CompensationParameters & parameters)
     : m_Reference(reference)
     , m_Parameters(parameters)
-    , m_Threads(parameters.threads)
+    , m_Threads(parameters.uraft.threads)
   {
     if (parameters.method == CompensationMethod::URAFT)
     {
-      m_Estimator = parameters.flowEstimator;
-      if (!m_Estimator)
-      {
-        // Loads the model once, through the filter, so that every frame's filter shares it.
-        auto loader = URAFTFilterType::New();
-        loader->SetModelFileName(parameters.modelFileName);
-        m_Estimator = loader->GetFlowEstimator();
-      }
+      // Loaded once, shared by every frame's filter.
+      m_Estimator = parameters.flowEstimator ? parameters.flowEstimator : LoadFlowEstimator(parameters.uraft);
     }
     else
     {
@@ -95,10 +87,6 @@ public:
       m_Demons.variant = parameters.method == CompensationMethod::Demons            ? DemonsVariant::Thirion
                          : parameters.method == CompensationMethod::SymmetricDemons ? DemonsVariant::SymmetricForces
                                                                                     : DemonsVariant::Diffeomorphic;
-      if (parameters.iterations > 0)
-      {
-        m_Demons.iterations.assign(m_Demons.iterations.size(), parameters.iterations);
-      }
     }
   }
 
@@ -128,15 +116,10 @@ public:
       {
         filter->SetInitialDisplacementField(initial);
       }
+      URAFTSettings settings = m_Parameters.uraft;
+      settings.threads = m_Threads;
+      filter->SetSettings(settings);
       filter->SetFlowEstimator(m_Estimator);
-      filter->SetNumberOfIterations(initial && m_Parameters.iterations == 0 ? m_Parameters.warmStartIterations
-                                                                             : m_Parameters.iterations);
-      filter->SetZeroMotionCalibration(m_Parameters.zeroMotionCalibration);
-      filter->SetFieldRefinementParameters(m_Parameters.fieldRefinement);
-      filter->SetPrecision(m_Parameters.precision);
-      filter->SetNetworkScale(m_Parameters.networkScale);
-      filter->SetResidualPasses(m_Parameters.residualPasses);
-      filter->SetNumberOfThreads(m_Threads);
       filter->Update();
       DisplacementFieldType::Pointer field = filter->GetOutput();
       field->DisconnectPipeline();
@@ -157,7 +140,8 @@ private:
 
 int AvailableThreads(const CompensationParameters & parameters)
 {
-  return parameters.threads > 0 ? parameters.threads : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  const int threads = parameters.uraft.threads;
+  return threads > 0 ? threads : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
 }
 
 std::size_t ParallelFrames(const CompensationParameters & parameters, const FrameRegistration & registration)
@@ -306,34 +290,6 @@ DisplacementFieldSequence RegisterSequence(const ImageSequence & sequence, const
   return result;
 }
 
-namespace
-{
-
-ImageType::Pointer WarpFrame(const ImageType * frame, const DisplacementFieldType * field, unsigned workUnits)
-{
-  auto warp = itk::WarpImageFilter<ImageType, ImageType, DisplacementFieldType>::New();
-  if (workUnits > 0)
-  {
-    warp->SetNumberOfWorkUnits(workUnits);
-  }
-  warp->SetInput(frame);
-  warp->SetDisplacementField(field);
-  warp->SetOutputParametersFromImage(field);
-  warp->SetInterpolator(itk::LinearInterpolateImageFunction<ImageType, double>::New());
-  warp->SetEdgePaddingValue(0.0f);
-  warp->Update();
-  ImageType::Pointer output = warp->GetOutput();
-  output->DisconnectPipeline();
-  return output;
-}
-
-} // namespace
-
-ImageType::Pointer WarpFrame(const ImageType * frame, const DisplacementFieldType * field)
-{
-  return WarpFrame(frame, field, 0);
-}
-
 ImageSequence WarpSequence(const ImageSequence & sequence, const DisplacementFieldSequence & fields)
 {
   if (sequence.frames.size() != fields.fields.size())
@@ -353,21 +309,6 @@ ImageSequence WarpSequence(const ImageSequence & sequence, const DisplacementFie
     }
   });
   return result;
-}
-
-ImageType::Pointer NetDisplacement(const DisplacementFieldType * field)
-{
-  auto image = ImageType::New();
-  image->CopyInformation(field);
-  image->SetRegions(field->GetLargestPossibleRegion());
-  image->Allocate();
-  itk::ImageRegionConstIterator<DisplacementFieldType> in(field, field->GetLargestPossibleRegion());
-  itk::ImageRegionIterator<ImageType> out(image, image->GetLargestPossibleRegion());
-  for (; !in.IsAtEnd(); ++in, ++out)
-  {
-    out.Set(static_cast<float>(in.Get().GetNorm()));
-  }
-  return image;
 }
 
 std::vector<double> MeanDisplacementPerFrame(const DisplacementFieldSequence & fields, const MetricRegion & region)
@@ -459,9 +400,7 @@ CompensationResult CompensateRespiratoryMotion(const ImageSequence & sequence, c
   if (parameters.method == CompensationMethod::URAFT && !parameters.flowEstimator)
   {
     // One network for the registration and the residual registration.
-    auto loader = URAFTFilterType::New();
-    loader->SetModelFileName(parameters.modelFileName);
-    parameters.flowEstimator = loader->GetFlowEstimator();
+    parameters.flowEstimator = LoadFlowEstimator(parameters.uraft);
   }
 
   const double registrationShare = parameters.computeResidual ? 0.48 : 0.9;
@@ -506,18 +445,7 @@ CompensationResult CompensateRespiratoryMotion(const ImageSequence & sequence, c
   report(CompensationProgress::Stage::Analysis, 0, 1, 2.0 * registrationShare);
   result.respiratorySignal = RespiratorySignal(result.fields, parameters.signalMethod, parameters.region);
   std::vector<double> uniform = result.respiratorySignal;
-  bool irregular = false;
-  for (std::size_t i = 1; i < n; ++i)
-  {
-    irregular = irregular ||
-                std::abs((sequence.timestamps[i] - sequence.timestamps[i - 1]) * result.frameRate - 1.0) > 0.1;
-  }
-  bool increasing = true;
-  for (std::size_t i = 1; i < n; ++i)
-  {
-    increasing = increasing && sequence.timestamps[i] > sequence.timestamps[i - 1];
-  }
-  if (irregular && increasing && parameters.frameRate <= 0.0)
+  if (parameters.frameRate <= 0.0 && NeedsUniformResampling(sequence.timestamps, result.frameRate))
   {
     uniform = ResampleUniformly(sequence.timestamps, result.respiratorySignal, result.frameRate);
   }

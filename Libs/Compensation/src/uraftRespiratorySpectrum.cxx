@@ -310,6 +310,18 @@ std::vector<double> ResampleUniformly(const std::vector<double> & times, const s
   return result;
 }
 
+bool NeedsUniformResampling(const std::vector<double> & times, double sampleRate)
+{
+  bool irregular = false;
+  bool increasing = true;
+  for (std::size_t i = 1; i < times.size(); ++i)
+  {
+    irregular = irregular || std::abs((times[i] - times[i - 1]) * sampleRate - 1.0) > 0.1;
+    increasing = increasing && times[i] > times[i - 1];
+  }
+  return irregular && increasing;
+}
+
 namespace
 {
 
@@ -463,18 +475,7 @@ ImageType::Pointer DominantFrequencyMap(const DisplacementFieldSequence & fields
   }
   // Irregular time stamps: resample every pixel's series onto a uniform grid.
   const auto & times = fields.timestamps;
-  bool resample = false;
-  if (times.size() == frames)
-  {
-    for (std::size_t i = 1; i < frames; ++i)
-    {
-      resample = resample || std::abs((times[i] - times[i - 1]) * sampleRate - 1.0) > 0.1;
-    }
-    for (std::size_t i = 1; i < frames; ++i)
-    {
-      resample = resample && times[i] > times[i - 1]; // unordered time stamps: take the samples as uniform
-    }
-  }
+  const bool resample = times.size() == frames && NeedsUniformResampling(times, sampleRate);
   std::vector<const VectorType *> buffers(frames);
   for (std::size_t i = 0; i < frames; ++i)
   {

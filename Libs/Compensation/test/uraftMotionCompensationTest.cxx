@@ -236,15 +236,15 @@ TEST(MotionCompensation, URAFTWithAMissingModelFailsClearly)
   const RespiratorySimulation simulation = SimulateRespiratoryUltrasound(Breathing(Tissue::Liver, 4));
   CompensationParameters parameters;
   parameters.method = CompensationMethod::URAFT;
-  parameters.modelFileName = "/nonexistent/uraft-small.pt";
+  parameters.uraft.modelFileName = "/nonexistent/uraft-small.pt";
   try
   {
     CompensateRespiratoryMotion(simulation.sequence, parameters);
     FAIL() << "expected an exception";
   }
-  catch (const itk::ExceptionObject & error)
+  catch (const std::exception & error)
   {
-    EXPECT_NE(std::string(error.GetDescription()).find("uraft-small.pt"), std::string::npos) << error.GetDescription();
+    EXPECT_NE(std::string(error.what()).find("uraft-small.pt"), std::string::npos) << error.what();
   }
 }
 
@@ -312,7 +312,7 @@ TEST(MotionCompensation, FrequencyMapOnlyWhenAsked)
   EXPECT_EQ(withoutMap.spectrum.amplitude, withMap.spectrum.amplitude);
 }
 
-TEST(MotionCompensation, TrackedPointCurveAndNetDisplacement)
+TEST(MotionCompensation, TrackedPointCurve)
 {
   const RespiratorySimulation simulation = SimulateRespiratoryUltrasound(Breathing(Tissue::Lung, 6));
   const auto & truth = simulation.groundTruth;
@@ -324,7 +324,6 @@ TEST(MotionCompensation, TrackedPointCurveAndNetDisplacement)
   for (std::size_t i = 0; i < curve.size(); ++i)
   {
     EXPECT_NEAR(curve[i], truth.fields[i]->GetPixel({ { 40, 50 } }).GetNorm(), 1e-5);
-    EXPECT_NEAR(NetDisplacement(truth.fields[i])->GetPixel({ { 40, 50 } }), curve[i], 1e-5);
   }
   const auto centre = GridCentre(truth.fields[0]);
   EXPECT_NEAR(centre[0], -14.4 + 0.45 * 31.5, 1e-9);

@@ -30,10 +30,8 @@ public:
 
   explicit FlowEstimator(Model model, torch::Device device = torch::kCPU);
 
-  /** Refinement iterations (0 = the model's default) and an early stop once the mean update (pixels) is below
-   *  the tolerance (0 = always run every iteration). */
+  /** Refinement iterations (0 = the model's default). */
   void SetIterations(int iterations) { m_Iterations = iterations; }
-  void SetConvergenceTolerance(double pixels) { m_ConvergenceTolerance = pixels; }
   /** Work whose correlation (the all-pairs volume, or the on-demand scratch) would exceed this many bytes is
    *  refused with a clear error. */
   void SetMemoryBudget(double bytes) { m_MemoryBudget = bytes; }
@@ -61,9 +59,8 @@ public:
    *  costs one estimate at the residual scale, without a warm start. */
   void SetResidualPasses(int passes);
   int GetResidualPasses() const { return m_ResidualPasses; }
-  /** The network scale of the residual passes (0 < scale <= MaximumScale; 2 by default). */
-  void SetResidualScale(double scale);
-  double GetResidualScale() const { return m_ResidualScale; }
+  /** The network scale of the residual passes: the nearly aligned pair is seen at twice its resolution. */
+  static constexpr double ResidualScale = 2.0;
   /** See InferencePrecision; BFloat16 needs the CPU device. Auto by default. */
   void SetPrecision(InferencePrecision precision);
   InferencePrecision GetPrecision() const { return m_Precision; }
@@ -82,7 +79,7 @@ public:
 
   const Model & GetModel() const { return m_Model; }
   torch::Device Device() const { return m_Device; }
-  /** Iterations the last estimate ran (fewer than requested after an early stop). */
+  /** Iterations the last estimate ran. */
   int LastIterations() const { return m_LastIterations; }
 
 private:
@@ -103,7 +100,6 @@ private:
   Model m_Model;
   torch::Device m_Device;
   int m_Iterations = 0;
-  double m_ConvergenceTolerance = 0.0;
   double m_MemoryBudget = 4.0e9;
   int m_LastIterations = 0;
   FixedImageEncoding m_Reference;
@@ -113,12 +109,10 @@ private:
   InferencePrecision m_Precision = InferencePrecision::Auto;
   double m_NetworkScale = 1.0;
   int m_ResidualPasses = 0;
-  double m_ResidualScale = 2.0;
   std::unique_ptr<FlowEstimator> m_ResidualEstimator; ///< created on first use; caches its own reference encoding
   bool m_ZeroMotionCalibration = true;
   torch::Tensor m_ZeroMotionResponse; ///< padded flow of the reference to itself, for the settings below
   int m_ZeroMotionIterations = 0;
-  double m_ZeroMotionTolerance = 0.0;
 };
 
 } // namespace uraft

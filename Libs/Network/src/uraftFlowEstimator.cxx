@@ -177,13 +177,6 @@ FlowEstimator::SetResidualPasses(int passes)
   m_ResidualPasses = passes;
 }
 
-void
-FlowEstimator::SetResidualScale(double scale)
-{
-  CheckScale(scale, "residual scale");
-  m_ResidualScale = scale;
-}
-
 std::array<int64_t, 2>
 FlowEstimator::NetworkSize(int64_t height, int64_t width) const
 {
@@ -199,11 +192,10 @@ FlowEstimator::ResidualEstimator()
   }
   auto & residual = *m_ResidualEstimator;
   residual.SetIterations(m_Iterations);
-  residual.SetConvergenceTolerance(m_ConvergenceTolerance);
   residual.SetMemoryBudget(m_MemoryBudget);
   residual.SetZeroMotionCalibration(m_ZeroMotionCalibration);
   residual.SetPrecision(m_Precision);
-  residual.SetNetworkScale(m_ResidualScale);
+  residual.SetNetworkScale(ResidualScale);
   return residual;
 }
 
@@ -225,7 +217,7 @@ FlowEstimator::CorrelationMemoryBytes(int64_t height, int64_t width) const
   if (m_ResidualPasses > 0)
   {
     return std::max(bytes,
-                    NetworkGridMemoryBytes(ScaledLength(height, m_ResidualScale), ScaledLength(width, m_ResidualScale)));
+                    NetworkGridMemoryBytes(ScaledLength(height, ResidualScale), ScaledLength(width, ResidualScale)));
   }
   return bytes;
 }
@@ -375,21 +367,19 @@ FlowEstimator::EstimateOnce(const torch::Tensor & moving, const torch::Tensor & 
   auto movingFeatures = m_Model.network->EncodeMoving(movingBatch).to(torch::kFloat);
   const int iterations = EffectiveIterations();
   auto prediction = m_Model.network->Refine(
-    m_Reference, movingFeatures, iterations, PrepareFlow(initialFlow), /*keepAllIterations=*/false, m_ConvergenceTolerance);
+    m_Reference, movingFeatures, iterations, PrepareFlow(initialFlow), /*keepAllIterations=*/false, /*convergenceTolerance=*/0.0);
   m_LastIterations = prediction.iterationsRun;
   auto padded = prediction.flows.back().to(torch::kFloat);
   if (m_ZeroMotionCalibration)
   {
-    if (!m_ZeroMotionResponse.defined() || m_ZeroMotionIterations != iterations ||
-        m_ZeroMotionTolerance != m_ConvergenceTolerance)
+    if (!m_ZeroMotionResponse.defined() || m_ZeroMotionIterations != iterations)
     {
       // The fixed features double as the moving features of the still pair (one encoder encodes both).
       m_ZeroMotionResponse =
-        m_Model.network->Refine(m_Reference, m_Reference.features, iterations, {}, false, m_ConvergenceTolerance)
+        m_Model.network->Refine(m_Reference, m_Reference.features, iterations, {}, false, 0.0)
           .flows.back()
           .to(torch::kFloat);
       m_ZeroMotionIterations = iterations;
-      m_ZeroMotionTolerance = m_ConvergenceTolerance;
     }
     padded = padded - m_ZeroMotionResponse;
   }

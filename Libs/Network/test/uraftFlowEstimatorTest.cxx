@@ -217,7 +217,6 @@ TEST(FlowEstimator, AtANetworkScaleTheNetworkSeesResampledImagesAndItsFieldComes
   for (const double wrong : { 0.0, -0.5, 4.5, std::numeric_limits<double>::quiet_NaN() })
   {
     EXPECT_THROW(estimator.SetNetworkScale(wrong), std::runtime_error) << wrong;
-    EXPECT_THROW(estimator.SetResidualScale(wrong), std::runtime_error) << wrong;
   }
   EXPECT_THROW(estimator.EstimateToReference(moving, torch::zeros({ 2, 48, 64 })), std::runtime_error);
 }
@@ -230,7 +229,6 @@ TEST(FlowEstimator, ResidualPassesRegisterWhatTheFieldLeavesAndComposeIt)
   const auto initial = torch::rand({ 2, 64, 80 }) * 4 - 2;
   FlowEstimator estimator(UntrainedModel());
   EXPECT_EQ(estimator.GetResidualPasses(), 0);
-  EXPECT_EQ(estimator.GetResidualScale(), 2.0);
   estimator.SetCorrelationMode(CorrelationMode::AllPairs);
   const auto first = estimator.Estimate(fixed, moving, initial);
   const double firstMemory = estimator.CorrelationMemoryBytes(1024, 1024);

@@ -4,8 +4,9 @@
 #include "itkImageToImageFilter.h"
 #include "itkVector.h"
 
+#include "uraftFieldRefiner.h"
 #include "uraftFlowEstimator.h"
-#include "uraftFieldRefinement.h"
+#include "uraftURAFTSettings.h"
 
 #include <memory>
 #include <string>
@@ -23,12 +24,12 @@ namespace itk
  * Spacing, origin and direction are honoured: a moving image on another grid is first resampled onto the fixed
  * grid (linear, zero outside). Any image of at least 16 x 16 pixels is accepted. An initial displacement field
  * (for example the previous frame's in a sequence) warm-starts the network's refinement. The network's field, which it
- * estimates at 1/8 resolution, is then refined at full resolution (SetFieldRefinement): by default by dense inverse
- * search started from it (uraft::FieldRefinement). With a refinement the network by default sees the images at half
- * resolution (SetNetworkScale), which the refinement makes up for.
+ * estimates at 1/8 resolution, is then refined at full resolution by a uraft::FieldRefiner (SetFieldRefiner): by
+ * default by dense inverse search started from it. With a refinement the network by default sees the images at half
+ * resolution, which the refinement makes up for. Every setting is one uraft::URAFTSettings value (SetSettings).
  *
- * The network is given either as a model file (SetModelFileName; by default the model shipped with the project)
- * or as a shared uraft::FlowEstimator (SetFlowEstimator), which lets many filters of a sequence share one loaded
+ * The network is given either as a model file (the settings' modelFileName; by default the model shipped with the
+ * project) or as a shared uraft::FlowEstimator (SetFlowEstimator), which lets many filters of a sequence share one loaded
  * model and the fixed image's encoding. Progress events are invoked before and after the network runs.
  *
  * \ingroup URAFT
@@ -67,67 +68,23 @@ public:
   /** The estimated field (the filter's output). */
   DisplacementFieldType * GetDisplacementField() { return this->GetOutput(); }
 
-  /** Refinement iterations of the network's update operator; 0 uses the model's default. */
-  itkSetMacro(NumberOfIterations, unsigned int);
-  itkGetConstMacro(NumberOfIterations, unsigned int);
-  /** Stop refining once the mean update is below this many pixels; 0 always runs every iteration. */
-  itkSetMacro(ConvergenceTolerance, double);
-  itkGetConstMacro(ConvergenceTolerance, double);
-  /** Subtract the network's estimate for the fixed image registered to itself (on by default; see
-   *  uraft::FlowEstimator::SetZeroMotionCalibration). Computed once per fixed image and iteration count. */
-  itkSetMacro(ZeroMotionCalibration, bool);
-  itkGetConstMacro(ZeroMotionCalibration, bool);
-  itkBooleanMacro(ZeroMotionCalibration);
-  /** Arithmetic of the network (uraft::InferencePrecision): Auto (the default) computes in bfloat16 on a CPU with
-   *  native bfloat16 and in float32 elsewhere. */
-  itkSetEnumMacro(Precision, uraft::InferencePrecision);
-  itkGetEnumMacro(Precision, uraft::InferencePrecision);
-  /** How the network's field is refined at full resolution: DenseInverseSearch (the default), Variational or
-   *  None (the network's own field). */
-  void SetFieldRefinement(uraft::FieldRefinement refinement)
-  {
-    if (m_FieldRefinementParameters.method != refinement)
-    {
-      m_FieldRefinementParameters.method = refinement;
-      this->Modified();
-    }
-  }
-  uraft::FieldRefinement GetFieldRefinement() const { return m_FieldRefinementParameters.method; }
-  /** The refinement and the settings of each kind (uraft::FieldRefinementParameters' defaults unless set). */
-  void SetFieldRefinementParameters(const uraft::FieldRefinementParameters & parameters)
-  {
-    m_FieldRefinementParameters = parameters;
-    this->Modified();
-  }
-  const uraft::FieldRefinementParameters & GetFieldRefinementParameters() const { return m_FieldRefinementParameters; }
-  /** The fraction of the fixed image's resolution at which the network runs (uraft::FlowEstimator::SetNetworkScale,
-   *  in (0, 4]); its field is interpolated back before the refinement. 0 (the default) chooses
-   *  uraft::DefaultNetworkScale for the refinement set: one half with a refinement, full resolution without. */
-  itkSetMacro(NetworkScale, double);
-  itkGetConstMacro(NetworkScale, double);
-  /** Residual passes of the network on what its field leaves (uraft::FlowEstimator::SetResidualPasses); -1 (the
-   *  default) chooses uraft::DefaultResidualPasses for the refinement set: two without a refinement, none with. */
-  itkSetMacro(ResidualPasses, int);
-  itkGetConstMacro(ResidualPasses, int);
-  /** LibTorch intra-op threads; 0 uses every hardware thread. */
-  itkSetMacro(NumberOfThreads, int);
-  itkGetConstMacro(NumberOfThreads, int);
-  /** "cpu" or "cuda"; a CUDA request on a build without CUDA fails with a clear exception. */
-  itkSetStringMacro(Device);
-  itkGetStringMacro(Device);
-  /** Bytes the correlation volume may take; larger work is refused with a clear exception. */
-  itkSetMacro(MemoryBudget, double);
-  itkGetConstMacro(MemoryBudget, double);
+  /** Every setting of the registration, as one value (uraft::URAFTSettings): the model file, device, threads,
+   *  iterations, precision, the network's scale and residual passes, and the refinement of its field, which this
+   *  also sets (SetFieldRefiner). A registration with an initial field runs settings.IterationsFor(true). */
+  void SetSettings(const uraft::URAFTSettings & settings);
+  const uraft::URAFTSettings & GetSettings() const { return m_Settings; }
 
-  /** Model file to load; empty (the default) loads the project's shipped model. */
-  void SetModelFileName(const std::string & fileName);
-  itkGetStringMacro(ModelFileName);
-  /** A loaded network to use instead of a model file (shared between filters). */
+  /** The full-resolution refinement of the network's field, as an object; null: the network's own field. The
+   *  settings' automatic network scale and residual passes follow whether one is set. */
+  void SetFieldRefiner(std::shared_ptr<const uraft::FieldRefiner> refiner);
+  const std::shared_ptr<const uraft::FieldRefiner> & GetFieldRefiner() const { return m_FieldRefiner; }
+
+  /** A loaded network to use instead of the settings' model file (shared between filters). */
   void SetFlowEstimator(FlowEstimatorPointer estimator);
-  /** The network in use; loads the model file on first call. */
+  /** The network in use; loads the settings' model file on first call. */
   FlowEstimatorPointer GetFlowEstimator();
 
-  /** Iterations the network ran in the last update (fewer than requested after a convergence stop). */
+  /** Iterations the network ran in the last update. */
   itkGetConstMacro(IterationsRun, unsigned int);
 
 protected:
@@ -142,18 +99,10 @@ protected:
   void PrintSelf(std::ostream & os, Indent indent) const override;
 
 private:
-  unsigned int m_NumberOfIterations{ 0 };
-  double m_ConvergenceTolerance{ 0.0 };
-  bool m_ZeroMotionCalibration{ true };
-  uraft::InferencePrecision m_Precision{ uraft::InferencePrecision::Auto };
-  uraft::FieldRefinementParameters m_FieldRefinementParameters;
-  double m_NetworkScale{ 0.0 };
-  int m_ResidualPasses{ uraft::AutomaticResidualPasses };
-  int m_NumberOfThreads{ 0 };
-  std::string m_Device{ "cpu" };
-  double m_MemoryBudget{ 4.0e9 };
-  std::string m_ModelFileName;
+  uraft::URAFTSettings m_Settings;
+  std::shared_ptr<const uraft::FieldRefiner> m_FieldRefiner;
   FlowEstimatorPointer m_FlowEstimator;
+  bool m_FlowEstimatorGiven{ false }; ///< set by SetFlowEstimator, not loaded from the settings' model file
   unsigned int m_IterationsRun{ 0 };
 };
 

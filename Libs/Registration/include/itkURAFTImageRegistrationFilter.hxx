@@ -10,11 +10,14 @@
 #include "uraftImageIO.h"
 #include "uraftTensorImageBridge.h"
 
+#include <sstream>
+
 namespace itk
 {
 
 template <typename TFixedImage, typename TMovingImage, typename TDisplacementField>
 URAFTImageRegistrationFilter<TFixedImage, TMovingImage, TDisplacementField>::URAFTImageRegistrationFilter()
+  : m_FieldRefiner(uraft::CreateFieldRefiner(m_Settings.fieldRefinement))
 {
   this->SetNumberOfRequiredInputs(2);
   this->RemoveRequiredInputName("Primary");
@@ -71,12 +74,27 @@ URAFTImageRegistrationFilter<TFixedImage, TMovingImage, TDisplacementField>::Get
 
 template <typename TFixedImage, typename TMovingImage, typename TDisplacementField>
 void
-URAFTImageRegistrationFilter<TFixedImage, TMovingImage, TDisplacementField>::SetModelFileName(const std::string & fileName)
+URAFTImageRegistrationFilter<TFixedImage, TMovingImage, TDisplacementField>::SetSettings(
+  const uraft::URAFTSettings & settings)
 {
-  if (fileName != m_ModelFileName)
+  if (!m_FlowEstimatorGiven &&
+      (settings.modelFileName != m_Settings.modelFileName || settings.device != m_Settings.device))
   {
-    m_ModelFileName = fileName;
-    m_FlowEstimator.reset();
+    m_FlowEstimator.reset(); // loaded again from the new file, onto the new device
+  }
+  m_Settings = settings;
+  m_FieldRefiner = uraft::CreateFieldRefiner(settings.fieldRefinement);
+  this->Modified();
+}
+
+template <typename TFixedImage, typename TMovingImage, typename TDisplacementField>
+void
+URAFTImageRegistrationFilter<TFixedImage, TMovingImage, TDisplacementField>::SetFieldRefiner(
+  std::shared_ptr<const uraft::FieldRefiner> refiner)
+{
+  if (refiner != m_FieldRefiner)
+  {
+    m_FieldRefiner = std::move(refiner);
     this->Modified();
   }
 }
@@ -85,6 +103,7 @@ template <typename TFixedImage, typename TMovingImage, typename TDisplacementFie
 void
 URAFTImageRegistrationFilter<TFixedImage, TMovingImage, TDisplacementField>::SetFlowEstimator(FlowEstimatorPointer estimator)
 {
+  m_FlowEstimatorGiven = estimator != nullptr;
   if (estimator != m_FlowEstimator)
   {
     m_FlowEstimator = std::move(estimator);
@@ -100,8 +119,7 @@ URAFTImageRegistrationFilter<TFixedImage, TMovingImage, TDisplacementField>::Get
   {
     try
     {
-      const auto path = m_ModelFileName.empty() ? uraft::DefaultModelPath() : std::filesystem::path(m_ModelFileName);
-      m_FlowEstimator = std::make_shared<uraft::FlowEstimator>(uraft::LoadModel(path), uraft::ParseDevice(m_Device));
+      m_FlowEstimator = uraft::LoadFlowEstimator(m_Settings);
     }
     catch (const std::runtime_error & error)
     {
@@ -159,14 +177,9 @@ URAFTImageRegistrationFilter<TFixedImage, TMovingImage, TDisplacementField>::Gen
   const auto moving = uraft::ResampleOntoGrid(toFloat(this->GetMovingImage()), fixed);
 
   auto estimator = this->GetFlowEstimator();
-  estimator->SetIterations(static_cast<int>(m_NumberOfIterations));
-  estimator->SetConvergenceTolerance(m_ConvergenceTolerance);
-  estimator->SetZeroMotionCalibration(m_ZeroMotionCalibration);
-  estimator->SetPrecision(m_Precision);
-  estimator->SetMemoryBudget(m_MemoryBudget);
-  if (m_NumberOfThreads > 0 || at::get_num_threads() == 1)
+  if (m_Settings.threads > 0 || at::get_num_threads() == 1)
   {
-    uraft::SetNumberOfThreads(m_NumberOfThreads);
+    uraft::SetNumberOfThreads(m_Settings.threads);
   }
 
   torch::Tensor initialFlow;
@@ -183,8 +196,7 @@ URAFTImageRegistrationFilter<TFixedImage, TMovingImage, TDisplacementField>::Gen
   torch::Tensor flow;
   try
   {
-    estimator->SetNetworkScale(uraft::EffectiveNetworkScale(m_NetworkScale, m_FieldRefinementParameters));
-    estimator->SetResidualPasses(uraft::EffectiveResidualPasses(m_ResidualPasses, m_FieldRefinementParameters));
+    m_Settings.Resolve(m_FieldRefiner != nullptr).ApplyTo(*estimator, initialFlow.defined());
     flow = estimator->Estimate(uraft::ImageToTensor(fixed), uraft::ImageToTensor(moving), initialFlow);
   }
   catch (const std::exception & error)
@@ -194,11 +206,11 @@ URAFTImageRegistrationFilter<TFixedImage, TMovingImage, TDisplacementField>::Gen
   m_IterationsRun = static_cast<unsigned int>(estimator->LastIterations());
   this->UpdateProgress(0.8f);
 
-  if (m_FieldRefinementParameters.method != uraft::FieldRefinement::None)
+  if (m_FieldRefiner)
   {
     try
     {
-      flow = uraft::RefineFlow(fixed, moving, flow, m_FieldRefinementParameters);
+      flow = m_FieldRefiner->Refine(fixed, moving, flow);
     }
     catch (const std::exception & error)
     {
@@ -221,33 +233,11 @@ URAFTImageRegistrationFilter<TFixedImage, TMovingImage, TDisplacementField>::Pri
                                                                                       Indent indent) const
 {
   Superclass::PrintSelf(os, indent);
-  os << indent << "NumberOfIterations: " << m_NumberOfIterations << std::endl;
-  os << indent << "ConvergenceTolerance: " << m_ConvergenceTolerance << std::endl;
-  os << indent << "ZeroMotionCalibration: " << (m_ZeroMotionCalibration ? "On" : "Off") << std::endl;
-  os << indent << "Precision: " << uraft::ToString(m_Precision) << std::endl;
-  os << indent << "FieldRefinement: " << uraft::Describe(m_FieldRefinementParameters) << std::endl;
-  os << indent << "NetworkScale: ";
-  if (m_NetworkScale != 0.0)
-  {
-    os << m_NetworkScale << std::endl;
-  }
-  else
-  {
-    os << "automatic (" << uraft::DefaultNetworkScale(m_FieldRefinementParameters) << ")" << std::endl;
-  }
-  os << indent << "ResidualPasses: ";
-  if (m_ResidualPasses != uraft::AutomaticResidualPasses)
-  {
-    os << m_ResidualPasses << std::endl;
-  }
-  else
-  {
-    os << "automatic (" << uraft::DefaultResidualPasses(m_FieldRefinementParameters) << ")" << std::endl;
-  }
-  os << indent << "NumberOfThreads: " << m_NumberOfThreads << std::endl;
-  os << indent << "Device: " << m_Device << std::endl;
-  os << indent << "MemoryBudget: " << m_MemoryBudget << std::endl;
-  os << indent << "ModelFileName: " << (m_ModelFileName.empty() ? "(shipped model)" : m_ModelFileName) << std::endl;
+  os << indent << "Settings:" << std::endl;
+  std::ostringstream settingsIndent;
+  settingsIndent << indent.GetNextIndent();
+  m_Settings.Print(os, settingsIndent.str());
+  os << indent << "FieldRefiner: " << (m_FieldRefiner ? m_FieldRefiner->Describe() : "none") << std::endl;
   os << indent << "FlowEstimator: " << (m_FlowEstimator ? "loaded" : "not loaded") << std::endl;
 }
 

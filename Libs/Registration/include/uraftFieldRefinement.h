@@ -51,28 +51,6 @@ DisplacementFieldType::Pointer RefineDisplacementField(const ImageType * fixed, 
                                                        const DisplacementFieldType * field,
                                                        const FieldRefinementParameters & parameters);
 
-/** The fraction of the images' resolution at which the network runs (FlowEstimator::SetNetworkScale) when none is
- *  chosen: one half when a refinement at full resolution follows, which restores the detail (the benchmark's EPE
- *  within 3 % of the network's at full resolution in about half the time per frame, Docs/Results.md); full
- *  resolution for the network alone. */
-double DefaultNetworkScale(const FieldRefinementParameters & parameters);
-
-/** The scale the network runs at when `requested` is asked for: `requested` itself, or DefaultNetworkScale when it
- *  is 0 (the filter's, the pipeline's and the benchmark's "automatic"). */
-double EffectiveNetworkScale(double requested, const FieldRefinementParameters & parameters);
-
-/** Residual passes of the network (FlowEstimator::SetResidualPasses) when none are chosen: two for the network alone
- *  (benchmark EPE 1.13 against 1.44 px without them, Docs/Results.md), none when a refinement at full resolution
- *  follows, which recovers the same detail at a fraction of the cost. */
-int DefaultResidualPasses(const FieldRefinementParameters & parameters);
-
-/** The residual passes that ask for DefaultResidualPasses (the filter's, the pipeline's and the benchmark's
- *  "automatic"). */
-constexpr int AutomaticResidualPasses = -1;
-
-/** `requested` residual passes, or DefaultResidualPasses when it is AutomaticResidualPasses. */
-int EffectiveResidualPasses(int requested, const FieldRefinementParameters & parameters);
-
 /** One line describing the refinement and its settings, for PrintSelf and reports. */
 std::string Describe(const FieldRefinementParameters & parameters);
 

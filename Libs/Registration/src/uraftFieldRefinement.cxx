@@ -1,4 +1,5 @@
 #include "uraftFieldRefinement.h"
+#include "uraftFieldRefiner.h"
 
 #include "uraftRefinementImages.h"
 #include "uraftTensorImageBridge.h"
@@ -77,30 +78,6 @@ RefineDisplacementField(const ImageType * fixed, const ImageType * moving, const
   return FlowToDisplacementField(RefineFlow(fixed, moving, DisplacementFieldToFlow(field), parameters), field);
 }
 
-double
-DefaultNetworkScale(const FieldRefinementParameters & parameters)
-{
-  return parameters.method == FieldRefinement::None ? 1.0 : 0.5;
-}
-
-double
-EffectiveNetworkScale(double requested, const FieldRefinementParameters & parameters)
-{
-  return requested != 0.0 ? requested : DefaultNetworkScale(parameters);
-}
-
-int
-DefaultResidualPasses(const FieldRefinementParameters & parameters)
-{
-  return parameters.method == FieldRefinement::None ? 2 : 0;
-}
-
-int
-EffectiveResidualPasses(int requested, const FieldRefinementParameters & parameters)
-{
-  return requested != AutomaticResidualPasses ? requested : DefaultResidualPasses(parameters);
-}
-
 std::string
 Describe(const FieldRefinementParameters & parameters)
 {
@@ -135,6 +112,36 @@ Describe(const FieldRefinementParameters & parameters)
          << variational.sorIterations << " iterations, smoothness " << variational.smoothnessWeight << ")";
   }
   return text.str();
+}
+
+namespace
+{
+/** A refiner that applies one refinement's parameters. */
+class ParametersRefiner final : public FieldRefiner
+{
+public:
+  explicit ParametersRefiner(FieldRefinementParameters parameters)
+    : m_Parameters(std::move(parameters))
+  {}
+  torch::Tensor Refine(const ImageType * fixed, const ImageType * moving, const torch::Tensor & flow) const override
+  {
+    return RefineFlow(fixed, moving, flow, m_Parameters);
+  }
+  std::string Describe() const override { return uraft::Describe(m_Parameters); }
+
+private:
+  FieldRefinementParameters m_Parameters;
+};
+} // namespace
+
+std::shared_ptr<const FieldRefiner>
+CreateFieldRefiner(const FieldRefinementParameters & parameters)
+{
+  if (parameters.method == FieldRefinement::None)
+  {
+    return nullptr;
+  }
+  return std::make_shared<ParametersRefiner>(parameters);
 }
 
 } // namespace uraft

@@ -47,9 +47,11 @@ Register(const ImageType * fixed, const ImageType * moving,
   auto filter = FilterType::New();
   filter->SetFixedImage(fixed);
   filter->SetMovingImage(moving);
+  URAFTSettings settings;
+  settings.fieldRefinement.method = refinement;
+  settings.threads = 2;
+  filter->SetSettings(settings);
   filter->SetFlowEstimator(ShippedModel());
-  filter->SetFieldRefinement(refinement);
-  filter->SetNumberOfThreads(2);
   filter->Update();
   return filter->GetOutput();
 }

@@ -41,14 +41,32 @@ UntrainedModelFile()
   return path;
 }
 
-/** A filter over the untrained network, for the pair. */
+/** Settings over the untrained network. */
+URAFTSettings
+UntrainedSettings()
+{
+  URAFTSettings settings;
+  settings.modelFileName = UntrainedModelFile().string();
+  return settings;
+}
+
+/** The untrained settings with this refinement. */
+URAFTSettings
+UntrainedSettings(FieldRefinement refinement)
+{
+  URAFTSettings settings = UntrainedSettings();
+  settings.fieldRefinement.method = refinement;
+  return settings;
+}
+
+/** A filter over the untrained network, for the pair, with these settings. */
 FilterType::Pointer
-UntrainedFilter(const ImageType * fixed, const ImageType * moving)
+UntrainedFilter(const ImageType * fixed, const ImageType * moving, const URAFTSettings & settings = UntrainedSettings())
 {
   auto filter = FilterType::New();
   filter->SetFixedImage(fixed);
   filter->SetMovingImage(moving);
-  filter->SetModelFileName(UntrainedModelFile().string());
+  filter->SetSettings(settings);
   return filter;
 }
 
@@ -65,7 +83,7 @@ TEST(URAFTImageRegistrationFilter, OutputLiesOnTheFixedGridAndFeedsWarpImageFilt
   auto filter = FilterType::New();
   filter->SetFixedImage(fixed);
   filter->SetMovingImage(moving);
-  filter->SetModelFileName(UntrainedModelFile().string());
+  filter->SetSettings(UntrainedSettings());
   int progressEvents = 0;
   auto observer = itk::CStyleCommand::New();
   observer->SetClientData(&progressEvents);
@@ -86,7 +104,7 @@ TEST(URAFTImageRegistrationFilter, OutputLiesOnTheFixedGridAndFeedsWarpImageFilt
   EXPECT_EQ(filter->GetIterationsRun(), 2u);
   std::ostringstream description;
   filter->Print(description);
-  EXPECT_NE(description.str().find("NumberOfIterations"), std::string::npos);
+  EXPECT_NE(description.str().find("Iterations: 0 (the model's default)"), std::string::npos) << description.str();
 }
 
 TEST(URAFTImageRegistrationFilter, PrecisionReachesTheNetwork)
@@ -98,10 +116,10 @@ TEST(URAFTImageRegistrationFilter, PrecisionReachesTheNetwork)
     auto filter = FilterType::New();
     filter->SetFixedImage(fixed);
     filter->SetMovingImage(moving);
-    filter->SetModelFileName(UntrainedModelFile().string());
-    filter->SetFieldRefinement(FieldRefinement::None); // the network's own output
-    EXPECT_EQ(filter->GetPrecision(), InferencePrecision::Auto);
-    filter->SetPrecision(precision);
+    EXPECT_EQ(filter->GetSettings().precision, InferencePrecision::Auto);
+    auto settings = UntrainedSettings(FieldRefinement::None); // the network's own output
+    settings.precision = precision;
+    filter->SetSettings(settings);
     filter->Update();
     EXPECT_EQ(filter->GetFlowEstimator()->UsesBFloat16(), precision == InferencePrecision::BFloat16);
     std::ostringstream description;
@@ -130,13 +148,15 @@ TEST(URAFTImageRegistrationFilter, RefinesTheNetworksFieldByDenseInverseSearchBy
     auto filter = FilterType::New();
     filter->SetFixedImage(fixed);
     filter->SetMovingImage(moving);
-    filter->SetModelFileName(UntrainedModelFile().string());
-    EXPECT_EQ(filter->GetFieldRefinement(), FieldRefinement::DenseInverseSearch);
-    filter->SetFieldRefinement(refinement);
+    EXPECT_NE(filter->GetFieldRefiner(), nullptr); // dense inverse search
+    filter->SetSettings(UntrainedSettings(refinement));
+    EXPECT_EQ(filter->GetFieldRefiner() == nullptr, refinement == FieldRefinement::None);
     filter->Update();
     std::ostringstream description;
     filter->Print(description);
     EXPECT_NE(description.str().find("FieldRefinement: " + ToString(refinement)), std::string::npos);
+    const std::string refiner = refinement == FieldRefinement::None ? "none" : ToString(refinement);
+    EXPECT_NE(description.str().find("FieldRefiner: " + refiner), std::string::npos) << description.str();
     return MeanEndPointError(filter->GetOutput(), truth, interior);
   };
   // The untrained network finds nothing; each refinement finds the bump from there.
@@ -154,24 +174,30 @@ TEST(URAFTImageRegistrationFilter, TheNetworkRunsAtHalfResolutionBeforeARefineme
   const auto fixed = synthetic::MakeSpeckleImage(grid);
   const auto moving = synthetic::MakeSpeckleImage(grid, 8);
   auto run = [&](FieldRefinement refinement, double scale) {
-    auto filter = UntrainedFilter(fixed, moving);
-    filter->SetFieldRefinement(refinement);
-    EXPECT_EQ(filter->GetNetworkScale(), 0.0);
-    filter->SetNetworkScale(scale);
+    auto settings = UntrainedSettings(refinement);
+    EXPECT_EQ(settings.networkScale, URAFTSettings::AutomaticNetworkScale);
+    settings.networkScale = scale;
+    auto filter = UntrainedFilter(fixed, moving, settings);
     filter->Update();
     std::ostringstream description;
     filter->Print(description);
-    EXPECT_NE(description.str().find(scale == 0.0 ? "NetworkScale: automatic" : "NetworkScale: 0.75"),
-              std::string::npos);
+    EXPECT_NE(description.str().find(scale == 0.0 ? " (automatic)" : "NetworkScale: 0.75\n"), std::string::npos)
+      << description.str();
     return filter->GetFlowEstimator()->GetNetworkScale();
   };
   EXPECT_EQ(run(FieldRefinement::DenseInverseSearch, 0.0), 0.5);
   EXPECT_EQ(run(FieldRefinement::None, 0.0), 1.0);
   EXPECT_EQ(run(FieldRefinement::None, 0.75), 0.75);
 
-  auto wrong = UntrainedFilter(fixed, moving);
-  wrong->SetNetworkScale(5.0);
-  EXPECT_THROW(wrong->Update(), itk::ExceptionObject);
+  auto tooLarge = UntrainedSettings();
+  tooLarge.networkScale = 5.0;
+  EXPECT_THROW(UntrainedFilter(fixed, moving, tooLarge)->Update(), itk::ExceptionObject);
+
+  // A refiner set as an object after the settings decides the automatic scale as well.
+  auto filter = UntrainedFilter(fixed, moving);
+  filter->SetFieldRefiner(nullptr);
+  filter->Update();
+  EXPECT_EQ(filter->GetFlowEstimator()->GetNetworkScale(), 1.0);
 }
 
 TEST(URAFTImageRegistrationFilter, TheNetworkAloneMakesTwoResidualPassesUnlessToldOtherwise)
@@ -180,24 +206,24 @@ TEST(URAFTImageRegistrationFilter, TheNetworkAloneMakesTwoResidualPassesUnlessTo
   const auto fixed = synthetic::MakeSpeckleImage(grid);
   const auto moving = synthetic::MakeSpeckleImage(grid, 8);
   auto run = [&](FieldRefinement refinement, int passes) {
-    auto filter = UntrainedFilter(fixed, moving);
-    filter->SetFieldRefinement(refinement);
-    EXPECT_EQ(filter->GetResidualPasses(), -1);
-    filter->SetResidualPasses(passes);
+    auto settings = UntrainedSettings(refinement);
+    EXPECT_EQ(settings.residualPasses, URAFTSettings::AutomaticResidualPasses);
+    settings.residualPasses = passes;
+    auto filter = UntrainedFilter(fixed, moving, settings);
     filter->Update();
     std::ostringstream description;
     filter->Print(description);
-    EXPECT_NE(description.str().find(passes < 0 ? "ResidualPasses: automatic" : "ResidualPasses: 1"),
-              std::string::npos);
+    EXPECT_NE(description.str().find(passes < 0 ? " (automatic)" : "ResidualPasses: 1\n"), std::string::npos)
+      << description.str();
     return filter->GetFlowEstimator()->GetResidualPasses();
   };
   EXPECT_EQ(run(FieldRefinement::DenseInverseSearch, -1), 0);
   EXPECT_EQ(run(FieldRefinement::None, -1), 2);
   EXPECT_EQ(run(FieldRefinement::DenseInverseSearch, 1), 1);
 
-  auto wrong = UntrainedFilter(fixed, moving);
-  wrong->SetResidualPasses(-2);
-  EXPECT_THROW(wrong->Update(), itk::ExceptionObject);
+  auto negative = UntrainedSettings();
+  negative.residualPasses = -2;
+  EXPECT_THROW(UntrainedFilter(fixed, moving, negative)->Update(), itk::ExceptionObject);
 }
 
 TEST(URAFTImageRegistrationFilter, ConvertsPixelsToMillimetresWithDirection)
@@ -231,7 +257,7 @@ TEST(URAFTImageRegistrationFilter, ResamplesAMovingImageOnAnotherGrid)
   auto filter = FilterType::New();
   filter->SetFixedImage(fixed);
   filter->SetMovingImage(moving);
-  filter->SetModelFileName(UntrainedModelFile().string());
+  filter->SetSettings(UntrainedSettings());
   filter->Update();
   EXPECT_TRUE(SameGrid(filter->GetOutput(), fixed));
 }
@@ -256,7 +282,9 @@ TEST(URAFTImageRegistrationFilter, ErrorsAreClearExceptions)
   foreign->SetMovingImage(image);
   const auto text = TestFolder() / "foreign.pt";
   std::ofstream(text) << "not a model";
-  foreign->SetModelFileName(text.string());
+  URAFTSettings foreignSettings;
+  foreignSettings.modelFileName = text.string();
+  foreign->SetSettings(foreignSettings);
   expectError(foreign, "not a U-RAFT model file");
 
   if (!torch::cuda::is_available())
@@ -264,8 +292,9 @@ TEST(URAFTImageRegistrationFilter, ErrorsAreClearExceptions)
     auto cuda = FilterType::New();
     cuda->SetFixedImage(image);
     cuda->SetMovingImage(image);
-    cuda->SetModelFileName(UntrainedModelFile().string());
-    cuda->SetDevice("cuda");
+    auto onCUDA = UntrainedSettings();
+    onCUDA.device = "cuda";
+    cuda->SetSettings(onCUDA);
     expectError(cuda, "CUDA is unavailable");
   }
 
@@ -277,6 +306,6 @@ TEST(URAFTImageRegistrationFilter, ErrorsAreClearExceptions)
   auto small = FilterType::New();
   small->SetFixedImage(tiny);
   small->SetMovingImage(tiny);
-  small->SetModelFileName(UntrainedModelFile().string());
+  small->SetSettings(UntrainedSettings());
   expectError(small, "at least 16x16");
 }

@@ -235,18 +235,6 @@ TEST(FieldRefinement, NamesAndSettingsAreChecked)
   parameters.denseInverseSearch.gradientDescentIterations = -1;
   EXPECT_THROW(RefineDisplacementField(pair.fixed, pair.moving, pair.truth, parameters), std::invalid_argument);
 
-  // The network's scale: as asked, or half resolution before a refinement and full resolution without.
-  FieldRefinementParameters none;
-  none.method = FieldRefinement::None;
-  EXPECT_EQ(EffectiveNetworkScale(0.75, parameters), 0.75);
-  EXPECT_EQ(EffectiveNetworkScale(0.0, parameters), 0.5);
-  EXPECT_EQ(EffectiveNetworkScale(0.0, none), 1.0);
-  // Residual passes: as asked, or two for the network alone and none before a refinement.
-  EXPECT_EQ(EffectiveResidualPasses(1, parameters), 1);
-  EXPECT_EQ(EffectiveResidualPasses(0, none), 0);
-  EXPECT_EQ(EffectiveResidualPasses(-1, parameters), 0);
-  EXPECT_EQ(EffectiveResidualPasses(-1, none), 2);
-
   synthetic::Grid tiny; // below the 16 x 16 that dense inverse search needs
   tiny.nx = 12;
   tiny.ny = 40;

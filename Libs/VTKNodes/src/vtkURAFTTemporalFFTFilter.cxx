@@ -247,17 +247,9 @@ int vtkURAFTTemporalFFTFilter::RequestData(vtkInformation *, vtkInformationVecto
       signal = uraft::RespiratorySignal(fields, this->SignalMethod == MeanAxial
                                                   ? uraft::RespiratorySignalMethod::MeanAxial
                                                   : uraft::RespiratorySignalMethod::PrincipalComponent);
-      if (!fields.timestamps.empty() && signal.size() > 1)
+      if (fields.timestamps.size() == signal.size() && uraft::NeedsUniformResampling(fields.timestamps, rate))
       {
-        bool irregular = false;
-        for (std::size_t i = 1; i < signal.size(); ++i)
-        {
-          irregular = irregular || std::abs((fields.timestamps[i] - fields.timestamps[i - 1]) * rate - 1.0) > 0.1;
-        }
-        if (irregular)
-        {
-          signal = uraft::ResampleUniformly(fields.timestamps, signal, rate);
-        }
+        signal = uraft::ResampleUniformly(fields.timestamps, signal, rate);
       }
     }
     else if (auto * table = vtkTable::SafeDownCast(input))

@@ -10,6 +10,7 @@
 #include "uraftMotionCompensation.h"
 #include "uraftProgressReporter.h"
 #include "uraftSequenceIO.h"
+#include "uraftURAFTSettingsArguments.h"
 
 #include "itkMultiThreaderBase.h"
 
@@ -91,12 +92,11 @@ CompensationParameters Parameters(const cli::Arguments & a)
 {
   CompensationParameters p;
   p.method = CompensationMethodFromString(a.GetString("registrationMethod"));
-  if (a.HasValue("model"))
+  p.uraft = cli::ReadURAFTSettings(a);
+  if (p.method != CompensationMethod::URAFT && a.GetInt("iterations") > 0)
   {
-    p.modelFileName = a.GetString("model");
+    p.demons.iterations.assign(p.demons.iterations.size(), static_cast<unsigned int>(a.GetInt("iterations")));
   }
-  p.iterations = static_cast<unsigned int>(a.GetInt("iterations"));
-  p.threads = a.GetInt("threads");
   p.parallelFrames = static_cast<unsigned int>(a.GetInt("parallelFrames"));
   p.region.borderMargin = static_cast<unsigned int>(a.GetInt("borderMargin"));
   p.spectrum.minimumRate = a.GetDouble("minimumRate");
@@ -106,11 +106,6 @@ CompensationParameters Parameters(const cli::Arguments & a)
   p.computeResidual = !a.GetBool("skipResidual");
   p.computeFrequencyMap = a.HasValue("outputReport"); // only the report shows it
   p.warmStart = !a.GetBool("coldStart");
-  p.zeroMotionCalibration = !a.GetBool("skipZeroMotionCalibration");
-  p.fieldRefinement = ParseFieldRefinementParameters(a.GetString("fieldRefinement"), a.GetString("disPreset"));
-  p.precision = ParseInferencePrecision(a.GetString("precision"));
-  p.networkScale = a.GetDouble("networkScale");
-  p.residualPasses = a.GetInt("residualPasses");
   if (a.HasValue("trackPoint"))
   {
     const std::vector<double> point = a.GetDoubleVector("trackPoint");
@@ -148,9 +143,9 @@ int main(int argc, char * argv[])
 {
   return cli::RunModule(RespiratoryMotionCompensationXML, argc, argv, [](cli::Arguments & a) {
     CompensationParameters parameters = Parameters(a);
-    if (parameters.threads > 0)
+    if (parameters.uraft.threads > 0)
     {
-      itk::MultiThreaderBase::SetGlobalDefaultNumberOfThreads(parameters.threads);
+      itk::MultiThreaderBase::SetGlobalDefaultNumberOfThreads(parameters.uraft.threads);
     }
     cli::ProgressReporter progress("RespiratoryMotionCompensation", "Respiratory motion compensation");
     ImageSequence sequence = ReadSequence(a.GetString("inputSequence"), parameters.frameRate, 2);

@@ -148,14 +148,14 @@
     <boolean>
       <name>skipZeroMotionCalibration</name>
       <label>Skip the zero-motion calibration</label>
-      <description><![CDATA[uraft: do not subtract the network's estimate for the reference frame registered to itself. The calibration removes the steady sub-pixel shift a trained network reports for a still pair (on an earlier model it lowered the benchmark's error from 2.33 to 2.04 px); it costs one extra refinement per sequence.]]></description>
+      <description><![CDATA[uraft: do not subtract the network's estimate for the reference frame registered to itself. That calibration removes the steady sub-pixel shift a trained network reports for a still pair, at the cost of one extra run of the network's update iterations per sequence.]]></description>
       <longflag>skipZeroMotionCalibration</longflag>
       <default>false</default>
     </boolean>
     <string-enumeration>
       <name>fieldRefinement</name>
       <label>Field refinement</label>
-      <description><![CDATA[uraft: how the network's field, which it estimates at 1/8 resolution, is refined at full resolution. dis (the default): OpenCV's dense inverse search (preset medium) started from it, which tries the network's vector as each patch's candidate at every pyramid level and keeps the one that matches best; variational: OpenCV's variational refinement, coarse to fine over three levels; none: the network's field as it is. Benchmark error: dis 0.85 px, variational 1.06 px (the network at half resolution before either), none 1.44 px (the network at full resolution); per 256 x 256 frame on two cores either refinement takes about as long as the network at half resolution (Docs/Results.md).]]></description>
+      <description><![CDATA[uraft: how the network's field, estimated at 1/8 resolution, is refined at full resolution. dis (the default) runs OpenCV's dense inverse search started from the network's field, variational runs OpenCV's variational refinement coarse to fine, and none keeps the network's field as it is.]]></description>
       <longflag>fieldRefinement</longflag>
       <default>dis</default>
       <element>dis</element>
@@ -165,7 +165,7 @@
     <string-enumeration>
       <name>disPreset</name>
       <label>DIS preset</label>
-      <description><![CDATA[uraft, with --fieldRefinement dis: OpenCV's preset of dense inverse search. medium (the default) searches down to 1/2 resolution; fast and ultrafast stop at 1/4 and skip or shorten the variational step: on the benchmark 0.85, 1.04 and 1.12 px (the network at half resolution), at about 13, 6 and 5 ms per 256 x 256 frame on two cores (Docs/Results.md). Each patch's search runs 8 gradient-descent iterations, fewer than medium's own 25: from the network's field they are more accurate.]]></description>
+      <description><![CDATA[uraft, with --fieldRefinement dis: OpenCV's preset of dense inverse search, run with 8 gradient-descent iterations per patch. medium (the default) searches down to 1/2 resolution; fast and ultrafast stop at 1/4 resolution and skip or shorten the variational step, trading accuracy for speed.]]></description>
       <longflag>disPreset</longflag>
       <default>medium</default>
       <element>medium</element>
@@ -175,7 +175,7 @@
     <double>
       <name>networkScale</name>
       <label>Network scale</label>
-      <description><![CDATA[uraft: the fraction of the frames' resolution at which the network runs; its field is interpolated back and refined at full resolution. 0 (the default) is one half with a refinement (on the benchmark 0.85 against 0.83 px at full resolution, in about half the time per frame with the refinement) and full resolution with --fieldRefinement none.]]></description>
+      <description><![CDATA[uraft: the fraction of the frames' resolution at which the network runs; its field is interpolated back and refined at full resolution. 0 (the default) is one half with a refinement and full resolution with --fieldRefinement none.]]></description>
       <longflag>networkScale</longflag>
       <default>0</default>
       <constraints>
@@ -187,7 +187,7 @@
     <integer>
       <name>residualPasses</name>
       <label>Residual passes</label>
-      <description><![CDATA[uraft: passes of the network on what its field leaves: the moving image is warped by the field so far and the network, seeing the images at twice their resolution, registers the rest, which is composed with the field. -1 (the default) is two with --fieldRefinement none (on the benchmark 1.13 against 1.44 px without them, below diffeomorphic demons' 1.19, at about seven times the time per frame) and none with a refinement, which recovers that detail at less cost.]]></description>
+      <description><![CDATA[uraft: passes of the network on what its field leaves: the moving image is warped by the field so far, and the network, seeing both images at twice their resolution, registers the rest, which is composed with the field. -1 (the default) is two with --fieldRefinement none and none with a refinement.]]></description>
       <longflag>residualPasses</longflag>
       <default>-1</default>
       <constraints>
@@ -199,12 +199,21 @@
     <string-enumeration>
       <name>precision</name>
       <label>Precision</label>
-      <description><![CDATA[uraft: arithmetic of the network: auto (bfloat16 on a CPU that computes it natively, float32 elsewhere), float32 or bfloat16. On such a CPU bfloat16 takes about a sixth less time per frame.]]></description>
+      <description><![CDATA[uraft: arithmetic of the network: auto (bfloat16 on a CPU that computes it natively, float32 elsewhere), float32 or bfloat16.]]></description>
       <longflag>precision</longflag>
       <default>auto</default>
       <element>auto</element>
       <element>float32</element>
       <element>bfloat16</element>
+    </string-enumeration>
+    <string-enumeration>
+      <name>device</name>
+      <label>Device</label>
+      <description><![CDATA[uraft: where the network runs: cpu, or cuda where LibTorch was built with CUDA.]]></description>
+      <longflag>device</longflag>
+      <default>cpu</default>
+      <element>cpu</element>
+      <element>cuda</element>
     </string-enumeration>
     <integer>
       <name>threads</name>
@@ -221,7 +230,7 @@
     <integer>
       <name>parallelFrames</name>
       <label>Frames at once</label>
-      <description><![CDATA[Number of frames registered at the same time, each on threads / parallelFrames threads. The frames are split into this many consecutive runs; the first frame of each run starts from zero instead of its neighbour's field. 0 (the default): for uraft on the CPU one frame per thread (up to 8), since a single frame keeps two cores only partly busy; one at a time for uraft on a GPU and for the demons, which spread each frame over all threads.]]></description>
+      <description><![CDATA[Number of frames registered at the same time, each on threads / parallelFrames threads: the frames are split into this many consecutive runs, and the first frame of each run starts from zero instead of its neighbour's field. 0 (the default) is one frame per thread (up to 8) for uraft on the CPU, and one frame at a time for uraft on a GPU and for the demons, which spread each frame over all threads.]]></description>
       <longflag>parallelFrames</longflag>
       <default>0</default>
       <constraints>

@@ -1,5 +1,5 @@
 # Command-line module: deformable registration of two 2-D frames (U-RAFT network or ITK demons baselines).
-uraft_add_cli_module(URAFTRegistration LIBRARIES URAFTRegistrationLib URAFTCommon URAFTMetrics)
+uraft_add_cli_module(URAFTRegistration LIBRARIES URAFTModuleSettings URAFTRegistrationLib URAFTCommon URAFTMetrics)
 
 if(BUILD_TESTING)
   # Runs the executable on files and checks the physical-space round trip of its outputs.

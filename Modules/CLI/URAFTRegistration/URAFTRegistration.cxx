@@ -5,15 +5,15 @@
 
 #include "uraftCommandLine.h"
 #include "uraftDemonsRegistration.h"
+#include "uraftFrameWarp.h"
 #include "uraftImageIO.h"
 #include "uraftImageSimilarity.h"
 #include "uraftProgressReporter.h"
 #include "uraftRegistrationMetrics.h"
+#include "uraftURAFTSettingsArguments.h"
 
-#include "itkLinearInterpolateImageFunction.h"
 #include "itkURAFTImageRegistrationFilter.h"
 #include "itkMultiThreaderBase.h"
-#include "itkWarpImageFilter.h"
 
 #include <stdexcept>
 
@@ -21,18 +21,6 @@ namespace
 {
 
 using namespace uraft;
-
-ImageType::Pointer Warp(const ImageType * moving, const DisplacementFieldType * field)
-{
-  auto warp = itk::WarpImageFilter<ImageType, ImageType, DisplacementFieldType>::New();
-  warp->SetInput(moving);
-  warp->SetDisplacementField(field);
-  warp->SetOutputParametersFromImage(field);
-  warp->SetInterpolator(itk::LinearInterpolateImageFunction<ImageType, double>::New());
-  warp->SetEdgePaddingValue(0.0f);
-  warp->Update();
-  return warp->GetOutput();
-}
 
 /** Forwards an ITK filter's progress to the Slicer progress protocol. */
 itk::CStyleCommand::Pointer ProgressCommand(cli::ProgressReporter & progress)
@@ -53,16 +41,7 @@ DisplacementFieldType::Pointer RegisterWithURAFT(const cli::Arguments & a, const
   auto filter = itk::URAFTImageRegistrationFilter<ImageType, ImageType, DisplacementFieldType>::New();
   filter->SetFixedImage(fixed);
   filter->SetMovingImage(moving);
-  filter->SetModelFileName(a.HasValue("model") ? a.GetString("model") : std::string());
-  filter->SetNumberOfIterations(static_cast<unsigned int>(a.GetInt("iterations")));
-  filter->SetZeroMotionCalibration(!a.GetBool("skipZeroMotionCalibration"));
-  filter->SetFieldRefinementParameters(
-    ParseFieldRefinementParameters(a.GetString("fieldRefinement"), a.GetString("disPreset")));
-  filter->SetPrecision(ParseInferencePrecision(a.GetString("precision")));
-  filter->SetNetworkScale(a.GetDouble("networkScale"));
-  filter->SetResidualPasses(a.GetInt("residualPasses"));
-  filter->SetNumberOfThreads(a.GetInt("threads"));
-  filter->SetDevice(a.GetString("device"));
+  filter->SetSettings(cli::ReadURAFTSettings(a));
   filter->AddObserver(itk::ProgressEvent(), observer);
   filter->Update();
   DisplacementFieldType::Pointer field = filter->GetOutput();
@@ -109,7 +88,7 @@ int main(int argc, char * argv[])
     progress.Progress(0.05);
 
     const DisplacementFieldType::Pointer field = Register(a, fixed, moving, progress);
-    const ImageType::Pointer warped = Warp(moving, field);
+    const ImageType::Pointer warped = WarpFrame(moving, field);
     progress.Progress(0.9);
 
     if (a.WasGiven("outputDisplacementFieldVolume"))

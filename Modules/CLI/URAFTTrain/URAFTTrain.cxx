@@ -188,5 +188,6 @@ main(int argc, char * argv[])
     a.SetReturnValue("validationEndPointError", validation);
     a.SetReturnValue("completedSteps", static_cast<double>(trainer.CompletedSteps()));
     return EXIT_SUCCESS;
-  });
+  },
+  cli::OutputCommit::AsWritten); // the log and checkpoints grow during a long run, and a resumed one reads them
 }

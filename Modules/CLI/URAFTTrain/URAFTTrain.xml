@@ -175,7 +175,7 @@
       <name>featureMatchingWeight</name>
       <label>Feature-matching weight</label>
       <longflag>featureMatchingWeight</longflag>
-      <description><![CDATA[Weight of a contrastive term on warp pairs (each fixed image and its warp by a random smooth flow, augmented independently): the softmax of their all-pairs feature correlation is trained to peak at the known match. The correspondence comes from the warp, not from labels. 0 disables it]]></description>
+      <description><![CDATA[Weight of a contrastive term on warp pairs that trains the encoder's feature correlation to peak at the known match. 0 disables it.]]></description>
       <default>0</default>
       <constraints><minimum>0</minimum><maximum>100</maximum></constraints>
     </double>

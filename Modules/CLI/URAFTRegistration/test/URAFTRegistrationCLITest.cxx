@@ -295,6 +295,15 @@ TEST_F(RegistrationCLI, UsageErrors)
             "--registrationMethod", "bspline" });
   EXPECT_EQ(r.exitCode, 2);
   ExpectOneErrorLine(r);
+  // An output of a type the module cannot write is refused before any work, and no output of the run is left.
+  const fs::path out = m_Folder / "outputs";
+  fs::create_directories(out);
+  r = Run({ "--fixedVolume", In("fixed.mha"), "--movingVolume", In("moving.mha"), "--outputDisplacementFieldVolume",
+            (out / "f.mha").string(), "--outputVolume", (out / "w.xyz").string() });
+  EXPECT_EQ(r.exitCode, 2);
+  ExpectOneErrorLine(r);
+  EXPECT_NE(r.err.find("unsupported file type"), std::string::npos) << r.err;
+  EXPECT_TRUE(fs::is_empty(out)) << "a failed run left files behind";
   // The description is valid and describes the module.
   r = Run({ "--xml" });
   EXPECT_EQ(r.exitCode, 0);

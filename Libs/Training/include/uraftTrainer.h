@@ -24,14 +24,14 @@ struct TrainingOptions
   double warmupFraction = 0.05;  ///< share of steps rising to the peak rate
   /** Share of training pairs whose refinement starts from a random smooth flow instead of zero. A network trained
    *  only from zero may learn a first jump that ignores where it starts, so that warm starts in sequences drift;
-   *  random starts ask the update to correct the current estimate (Docs/Training.md: what it did so far). */
+   *  random starts ask the update to correct the current estimate (Docs/Notebook.md: what it did so far). */
   double perturbedStartFraction = 0.0;
   double perturbedStartAmplitude = 4.0; ///< pixels: largest component of the random starting flow
   /** Warp pairs: each batch's fixed images and their warp by a random smooth flow, augmented independently. The
    *  correspondence comes from the warp, not from labels. Two optional terms use them: FeatureMatchingLoss, which
    *  teaches the encoder features whose correlation peaks at the true match, and RAFT's L1 sequence loss against
    *  the warp, which teaches the update to follow the correlation. The spatial transformer's loss alone taught
-   *  neither on a CPU budget (Docs/Training.md). Weights of 0 disable them. */
+   *  neither on a CPU budget (Docs/Notebook.md). Weights of 0 disable them. */
   double featureMatchingWeight = 0.0;
   double warpFlowWeight = 0.0;
   double warpPairAmplitude = 12.0; ///< pixels: largest component of the random warp

@@ -2,6 +2,8 @@
 #define uraftAtomicOutput_h
 
 #include <filesystem>
+#include <memory>
+#include <vector>
 
 namespace uraft
 {
@@ -24,14 +26,34 @@ public:
 
   /** Where the writer must write. */
   const std::filesystem::path & TemporaryPath() const { return m_TemporaryPath; }
+  const std::filesystem::path & Target() const { return m_Target; }
+  /** Whether anything was written at TemporaryPath(). */
+  bool WasWritten() const;
   /** Moves every file written in the temporary folder next to the target, replacing older ones. */
   void Commit();
+  /** Removes the files Commit moved into place. */
+  void RemoveCommitted() noexcept;
 
 private:
   std::filesystem::path m_Target;
   std::filesystem::path m_TemporaryFolder;
   std::filesystem::path m_TemporaryPath;
+  std::vector<std::filesystem::path> m_CommittedFiles;
   bool m_Committed = false;
+};
+
+/** The outputs of one run, committed together: all of them or, should one fail, none. Outputs that were not
+ *  written are left out. Everything uncommitted is removed by the destructor. */
+class AtomicOutputGroup
+{
+public:
+  /** A new output of the group; its writer writes at the returned output's TemporaryPath(). */
+  AtomicOutput & Add(std::filesystem::path target);
+  /** Commits every written output; if one fails, removes those committed before it and rethrows. */
+  void Commit();
+
+private:
+  std::vector<std::unique_ptr<AtomicOutput>> m_Outputs;
 };
 
 } // namespace uraft

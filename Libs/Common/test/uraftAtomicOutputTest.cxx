@@ -1,10 +1,12 @@
 #include "uraftAtomicOutput.h"
-#include "uraftTestModule.h"
+#include "uraftScopedTemporaryFolder.h"
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <fstream>
 #include <sstream>
+#include <vector>
 
 namespace fs = std::filesystem;
 using uraft::AtomicOutput;
@@ -159,4 +161,37 @@ TEST(CommandLineCheckWritable, RejectsReadOnlyFolder)
   fs::permissions(folder.Path(), fs::perms::owner_read | fs::perms::owner_exec);
   EXPECT_THROW(CheckWritable(folder.Path() / "a.mha"), std::runtime_error);
   fs::permissions(folder.Path(), fs::perms::owner_all);
+}
+
+TEST(AtomicOutputGroup, CommitsEveryWrittenOutputOrNone)
+{
+  const ScopedTemporaryFolder folder("group");
+  {
+    uraft::AtomicOutputGroup group;
+    WriteText(group.Add(folder.Path() / "a.txt").TemporaryPath(), "a");
+    group.Add(folder.Path() / "unwritten.txt"); // left out: the module did not write it
+    WriteText(group.Add(folder.Path() / "b.txt").TemporaryPath(), "b");
+    EXPECT_FALSE(fs::exists(folder.Path() / "a.txt"));
+    group.Commit();
+  }
+  std::vector<std::string> names;
+  for (const auto & entry : fs::directory_iterator(folder.Path()))
+  {
+    names.push_back(entry.path().filename().string());
+  }
+  std::sort(names.begin(), names.end());
+  EXPECT_EQ(names, (std::vector<std::string>{ "a.txt", "b.txt" }));
+
+  // The second output cannot be moved into place (a folder with content took its name): the first, already
+  // committed, is removed again, and no temporary remains.
+  const ScopedTemporaryFolder failing("group-failing");
+  {
+    uraft::AtomicOutputGroup group;
+    WriteText(group.Add(failing.Path() / "first.txt").TemporaryPath(), "1");
+    WriteText(group.Add(failing.Path() / "second.txt").TemporaryPath(), "2");
+    fs::create_directories(failing.Path() / "second.txt" / "occupied");
+    EXPECT_THROW(group.Commit(), std::runtime_error);
+  }
+  fs::remove_all(failing.Path() / "second.txt");
+  EXPECT_TRUE(fs::is_empty(failing.Path()));
 }

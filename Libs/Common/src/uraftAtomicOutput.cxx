@@ -127,6 +127,7 @@ void AtomicOutput::Commit()
     {
       CannotWrite(folder / from.filename(), error.message());
     }
+    m_CommittedFiles.push_back(folder / from.filename());
   };
   std::vector<fs::path> companions;
   for (const fs::directory_entry & entry : fs::directory_iterator(m_TemporaryFolder))
@@ -143,6 +144,50 @@ void AtomicOutput::Commit()
   move(m_TemporaryPath);
   m_Committed = true;
   fs::remove(m_TemporaryFolder, error);
+}
+
+bool AtomicOutput::WasWritten() const
+{
+  std::error_code ignored;
+  return fs::exists(m_TemporaryPath, ignored);
+}
+
+void AtomicOutput::RemoveCommitted() noexcept
+{
+  for (const fs::path & file : m_CommittedFiles)
+  {
+    std::error_code ignored;
+    fs::remove(file, ignored);
+  }
+  m_CommittedFiles.clear();
+}
+
+AtomicOutput & AtomicOutputGroup::Add(fs::path target)
+{
+  m_Outputs.push_back(std::make_unique<AtomicOutput>(std::move(target)));
+  return *m_Outputs.back();
+}
+
+void AtomicOutputGroup::Commit()
+{
+  try
+  {
+    for (const auto & output : m_Outputs)
+    {
+      if (output->WasWritten())
+      {
+        output->Commit();
+      }
+    }
+  }
+  catch (...)
+  {
+    for (const auto & output : m_Outputs)
+    {
+      output->RemoveCommitted(); // also the part of a failed Commit that was moved
+    }
+    throw;
+  }
 }
 
 } // namespace uraft

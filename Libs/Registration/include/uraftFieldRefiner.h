@@ -1,0 +1,29 @@
+#ifndef uraftFieldRefiner_h
+#define uraftFieldRefiner_h
+
+#include "uraftFieldRefinement.h"
+
+#include <memory>
+#include <string>
+
+namespace uraft
+{
+
+/** A full-resolution refinement of the network's field, set on itk::URAFTImageRegistrationFilter as an object
+ *  (SetFieldRefiner). Refine takes and returns a flow in pixels of `fixed`'s grid ((2, H, W), x then y), with
+ *  `moving` on the same grid. Implement it to plug another refinement into the filter. */
+class FieldRefiner
+{
+public:
+  virtual ~FieldRefiner() = default;
+  virtual torch::Tensor Refine(const ImageType * fixed, const ImageType * moving, const torch::Tensor & flow) const = 0;
+  /** One line naming the refinement and its settings, for PrintSelf and reports. */
+  virtual std::string Describe() const = 0;
+};
+
+/** The refiner of these parameters (dense inverse search or variational); null for FieldRefinement::None. */
+std::shared_ptr<const FieldRefiner> CreateFieldRefiner(const FieldRefinementParameters & parameters);
+
+} // namespace uraft
+
+#endif

@@ -1,0 +1,71 @@
+#ifndef uraftURAFTSettings_h
+#define uraftURAFTSettings_h
+
+#include "uraftFieldRefinement.h"
+#include "uraftInferencePrecision.h"
+
+#include <iosfwd>
+#include <memory>
+#include <string>
+
+namespace uraft
+{
+
+class FlowEstimator;
+
+/** Every setting of a U-RAFT registration, declared once and passed as one value: to
+ *  itk::URAFTImageRegistrationFilter::SetSettings, in CompensationParameters::registration, to the benchmark, and
+ *  filled from a module's command line by one function. "Automatic" values are made concrete by Resolve(). */
+struct URAFTSettings
+{
+  static constexpr double AutomaticNetworkScale = 0.0;
+  static constexpr int AutomaticResidualPasses = -1;
+
+  /** Model file; empty: the shipped model (DefaultModelPath). */
+  std::string modelFileName;
+  /** Where the network runs: "cpu", "cuda" or "cuda:N" (ParseDevice). */
+  std::string device = "cpu";
+  /** LibTorch intra-op threads; 0: every hardware thread. */
+  int threads = 0;
+  /** Refinement iterations of the update operator; 0: the model's default. */
+  unsigned int iterations = 0;
+  /** Iterations of a registration started from a neighbour's field, when `iterations` is 0; 0: the model's
+   *  default. From a warm start one iteration is as accurate as the model's default at a fraction of the cost. */
+  unsigned int warmStartIterations = 1;
+  /** Subtract the network's answer for the fixed image registered to itself
+   *  (FlowEstimator::SetZeroMotionCalibration). */
+  bool zeroMotionCalibration = true;
+  /** Arithmetic of the network (InferencePrecision). */
+  InferencePrecision precision = InferencePrecision::Auto;
+  /** Fraction of the fixed image's resolution the network sees, in (0, 4]; AutomaticNetworkScale: one half when a
+   *  full-resolution refinement follows, which restores the detail, full resolution for the network alone. */
+  double networkScale = AutomaticNetworkScale;
+  /** Passes of the network over what its own field leaves (FlowEstimator::SetResidualPasses); they recover the
+   *  detail of the 1/8-resolution grid when no refinement follows. AutomaticResidualPasses: two for the network
+   *  alone, none before a refinement. */
+  int residualPasses = AutomaticResidualPasses;
+  /** The full-resolution refinement of the network's field (None: the network's own field). */
+  FieldRefinementParameters fieldRefinement;
+  /** Bytes the network's correlation may take; larger work is refused with a clear error. */
+  double memoryBudget = 4.0e9;
+
+  /** These settings with every automatic choice made for the refinement set. Throws std::invalid_argument for a
+   *  value out of range. */
+  URAFTSettings Resolve() const { return Resolve(fieldRefinement.method != FieldRefinement::None); }
+  /** The same, for a registration whose field is refined or not (the filter's refiner may be set as an object). */
+  URAFTSettings Resolve(bool refined) const;
+  /** Refinement iterations of one registration, started from a neighbour's field or not (0: the model's). */
+  unsigned int IterationsFor(bool warmStarted) const;
+  /** Gives an estimator the network's settings, resolved (Resolve()), for a registration warm-started or not. */
+  void ApplyTo(FlowEstimator & estimator, bool warmStarted = false) const;
+  /** One line per setting, automatic ones with the value they resolve to, as ITK's PrintSelf. */
+  void Print(std::ostream & os, const std::string & indent) const;
+};
+
+/** The settings' network (their model file, or the shipped model), loaded onto their device. Throws
+ *  std::runtime_error for a missing or foreign model file or an unavailable device. */
+std::shared_ptr<FlowEstimator> LoadFlowEstimator(const URAFTSettings & settings);
+
+} // namespace uraft
+
+#endif

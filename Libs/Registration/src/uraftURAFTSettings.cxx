@@ -1,0 +1,96 @@
+#include "uraftURAFTSettings.h"
+
+#include "uraftFlowEstimator.h"
+#include "uraftModelFile.h"
+
+#include <ostream>
+#include <sstream>
+#include <stdexcept>
+
+namespace uraft
+{
+
+URAFTSettings
+URAFTSettings::Resolve(bool refined) const
+{
+  URAFTSettings resolved = *this;
+  if (networkScale == AutomaticNetworkScale)
+  {
+    resolved.networkScale = refined ? 0.5 : 1.0;
+  }
+  if (residualPasses == AutomaticResidualPasses)
+  {
+    resolved.residualPasses = refined ? 0 : 2;
+  }
+  if (!(resolved.networkScale > 0.0 && resolved.networkScale <= FlowEstimator::MaximumScale))
+  {
+    std::ostringstream message;
+    message << "the network scale must lie in (0, " << FlowEstimator::MaximumScale << "], not " << networkScale;
+    throw std::invalid_argument(message.str());
+  }
+  if (resolved.residualPasses < 0)
+  {
+    throw std::invalid_argument("the number of residual passes cannot be negative (" +
+                                std::to_string(residualPasses) + ")");
+  }
+  if (!(memoryBudget > 0.0))
+  {
+    throw std::invalid_argument("the memory budget must be positive");
+  }
+  return resolved;
+}
+
+unsigned int
+URAFTSettings::IterationsFor(bool warmStarted) const
+{
+  return warmStarted && iterations == 0 ? warmStartIterations : iterations;
+}
+
+void
+URAFTSettings::ApplyTo(FlowEstimator & estimator, bool warmStarted) const
+{
+  const URAFTSettings resolved = Resolve();
+  estimator.SetIterations(static_cast<int>(IterationsFor(warmStarted)));
+  estimator.SetZeroMotionCalibration(zeroMotionCalibration);
+  estimator.SetPrecision(precision);
+  estimator.SetMemoryBudget(memoryBudget);
+  estimator.SetNetworkScale(resolved.networkScale);
+  estimator.SetResidualPasses(resolved.residualPasses);
+}
+
+void
+URAFTSettings::Print(std::ostream & os, const std::string & indent) const
+{
+  URAFTSettings resolved = *this;
+  try
+  {
+    resolved = Resolve();
+  }
+  catch (const std::invalid_argument &)
+  {
+    // Printed as set; the registration refuses them.
+  }
+  os << indent << "ModelFileName: " << (modelFileName.empty() ? "(shipped model)" : modelFileName) << '\n';
+  os << indent << "Device: " << device << '\n';
+  os << indent << "Threads: " << threads << (threads == 0 ? " (every hardware thread)" : "") << '\n';
+  os << indent << "Iterations: " << iterations << (iterations == 0 ? " (the model's default)" : "") << '\n';
+  os << indent << "WarmStartIterations: " << warmStartIterations << '\n';
+  os << indent << "ZeroMotionCalibration: " << (zeroMotionCalibration ? "On" : "Off") << '\n';
+  os << indent << "Precision: " << ToString(precision) << '\n';
+  os << indent << "NetworkScale: " << resolved.networkScale
+     << (networkScale == AutomaticNetworkScale ? " (automatic)" : "") << '\n';
+  os << indent << "ResidualPasses: " << resolved.residualPasses
+     << (residualPasses == AutomaticResidualPasses ? " (automatic)" : "") << '\n';
+  os << indent << "FieldRefinement: " << Describe(fieldRefinement) << '\n';
+  os << indent << "MemoryBudget: " << memoryBudget << '\n';
+}
+
+std::shared_ptr<FlowEstimator>
+LoadFlowEstimator(const URAFTSettings & settings)
+{
+  const auto path =
+    settings.modelFileName.empty() ? DefaultModelPath() : std::filesystem::path(settings.modelFileName);
+  return std::make_shared<FlowEstimator>(LoadModel(path), ParseDevice(settings.device));
+}
+
+} // namespace uraft

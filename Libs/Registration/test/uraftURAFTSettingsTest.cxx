@@ -1,0 +1,83 @@
+#include "uraftURAFTSettings.h"
+
+#include "uraftFlowEstimator.h"
+#include "uraftRAFT.h"
+
+#include <gtest/gtest.h>
+
+#include <limits>
+#include <sstream>
+
+using namespace uraft;
+
+TEST(URAFTSettings, ResolveChoosesTheNetworksScaleAndPassesForTheRefinement)
+{
+  URAFTSettings refined;
+  EXPECT_EQ(refined.networkScale, URAFTSettings::AutomaticNetworkScale);
+  EXPECT_EQ(refined.residualPasses, URAFTSettings::AutomaticResidualPasses);
+  EXPECT_EQ(refined.Resolve().networkScale, 0.5); // the refinement restores the detail
+  EXPECT_EQ(refined.Resolve().residualPasses, 0);
+
+  URAFTSettings alone;
+  alone.fieldRefinement.method = FieldRefinement::None;
+  EXPECT_EQ(alone.Resolve().networkScale, 1.0);
+  EXPECT_EQ(alone.Resolve().residualPasses, 2);
+
+  // A concrete choice is kept, and resolving twice changes nothing.
+  alone.networkScale = 0.75;
+  alone.residualPasses = 1;
+  EXPECT_EQ(alone.Resolve().networkScale, 0.75);
+  EXPECT_EQ(alone.Resolve().residualPasses, 1);
+  EXPECT_EQ(alone.Resolve().Resolve().networkScale, 0.75);
+}
+
+TEST(URAFTSettings, ResolveRefusesValuesOutOfRange)
+{
+  for (const double scale : { -0.5, 4.5, std::numeric_limits<double>::quiet_NaN() })
+  {
+    URAFTSettings settings;
+    settings.networkScale = scale;
+    EXPECT_THROW(settings.Resolve(), std::invalid_argument) << scale;
+  }
+  URAFTSettings settings;
+  settings.residualPasses = -2;
+  EXPECT_THROW(settings.Resolve(), std::invalid_argument);
+  settings = {};
+  settings.memoryBudget = 0.0;
+  EXPECT_THROW(settings.Resolve(), std::invalid_argument);
+}
+
+TEST(URAFTSettings, WarmStartedRegistrationsUseTheirOwnIterations)
+{
+  URAFTSettings settings;
+  EXPECT_EQ(settings.IterationsFor(false), 0u); // the model's default
+  EXPECT_EQ(settings.IterationsFor(true), 1u);
+  settings.iterations = 6; // a request holds for every registration
+  EXPECT_EQ(settings.IterationsFor(true), 6u);
+}
+
+TEST(URAFTSettings, ApplyToGivesTheEstimatorTheResolvedSettings)
+{
+  torch::manual_seed(1);
+  Model model;
+  model.network = RAFT(RAFTConfiguration::For(RAFTVariant::Small));
+  FlowEstimator estimator(model);
+  URAFTSettings settings;
+  settings.fieldRefinement.method = FieldRefinement::None;
+  settings.zeroMotionCalibration = false;
+  settings.precision = InferencePrecision::Float32;
+  settings.ApplyTo(estimator, /*warmStarted=*/true);
+  EXPECT_EQ(estimator.GetNetworkScale(), 1.0);
+  EXPECT_EQ(estimator.GetResidualPasses(), 2);
+  EXPECT_FALSE(estimator.GetZeroMotionCalibration());
+  EXPECT_EQ(estimator.GetPrecision(), InferencePrecision::Float32);
+}
+
+TEST(URAFTSettings, PrintSaysWhatAutomaticResolvesTo)
+{
+  std::ostringstream text;
+  URAFTSettings{}.Print(text, "  ");
+  EXPECT_NE(text.str().find("  NetworkScale: 0.5 (automatic)\n"), std::string::npos) << text.str();
+  EXPECT_NE(text.str().find("  ResidualPasses: 0 (automatic)\n"), std::string::npos) << text.str();
+  EXPECT_NE(text.str().find("ModelFileName: (shipped model)"), std::string::npos) << text.str();
+}

@@ -1,0 +1,98 @@
+#include "uraftURAFTSettingsArguments.h"
+
+#include <gtest/gtest.h>
+
+#include <fstream>
+#include <sstream>
+
+using namespace uraft;
+using namespace uraft::cli;
+
+namespace
+{
+
+const char * const RegisteringModules[] = { "Modules/CLI/URAFTRegistration/URAFTRegistration.xml",
+                                            "Modules/CLI/RespiratoryMotionCompensation/RespiratoryMotionCompensation.xml",
+                                            "Testing/Benchmark/URAFTBenchmark.xml" };
+
+ModuleDescription Description(const std::string & relativePath)
+{
+  std::ifstream file(std::string(URAFT_SOURCE_DIR) + "/" + relativePath);
+  std::ostringstream xml;
+  xml << file.rdbuf();
+  return ModuleDescription::Parse(xml.str());
+}
+
+Arguments Parse(const std::vector<std::string> & args)
+{
+  const ModuleDescription description = Description(RegisteringModules[0]);
+  std::vector<std::string> flagged{ "--fixedVolume", "a.mha", "--movingVolume", "b.mha" };
+  flagged.insert(flagged.end(), args.begin(), args.end());
+  return ParseArguments(description, flagged);
+}
+
+} // namespace
+
+TEST(URAFTSettingsArguments, EveryRegisteringModuleDeclaresTheSameBlock)
+{
+  const ModuleDescription reference = Description(RegisteringModules[0]);
+  for (const char * module : RegisteringModules)
+  {
+    const ModuleDescription description = Description(module);
+    for (const std::string_view name : URAFTSettingsParameters)
+    {
+      const ParameterDescription * parameter = description.Find(name);
+      ASSERT_NE(parameter, nullptr) << module << " does not declare " << name;
+      const ParameterDescription * expected = reference.Find(name);
+      EXPECT_EQ(parameter->tag, expected->tag) << module << ": " << name;
+      EXPECT_EQ(parameter->longflag, expected->longflag) << module << ": " << name;
+      EXPECT_EQ(parameter->elements, expected->elements) << module << ": " << name;
+      EXPECT_EQ(parameter->minimum, expected->minimum) << module << ": " << name;
+      EXPECT_EQ(parameter->maximum, expected->maximum) << module << ": " << name;
+      // The benchmark measures on two threads by default, and its model is uraftSmall's.
+      const bool benchmarkOwnDefault = std::string(module).find("Benchmark") != std::string::npos &&
+                                       (name == "threads" || name == "model");
+      if (!benchmarkOwnDefault)
+      {
+        EXPECT_EQ(parameter->defaultValue, expected->defaultValue) << module << ": " << name;
+      }
+    }
+  }
+}
+
+TEST(URAFTSettingsArguments, DefaultsAreTheSettingsDefaults)
+{
+  const URAFTSettings read = ReadURAFTSettings(Parse({}));
+  const URAFTSettings defaults;
+  EXPECT_EQ(read.modelFileName, defaults.modelFileName);
+  EXPECT_EQ(read.device, defaults.device);
+  EXPECT_EQ(read.threads, defaults.threads);
+  EXPECT_EQ(read.iterations, defaults.iterations);
+  EXPECT_EQ(read.zeroMotionCalibration, defaults.zeroMotionCalibration);
+  EXPECT_EQ(read.precision, defaults.precision);
+  EXPECT_EQ(read.networkScale, defaults.networkScale);
+  EXPECT_EQ(read.residualPasses, defaults.residualPasses);
+  EXPECT_EQ(read.fieldRefinement.method, defaults.fieldRefinement.method);
+  EXPECT_EQ(read.fieldRefinement.denseInverseSearch.preset, defaults.fieldRefinement.denseInverseSearch.preset);
+}
+
+TEST(URAFTSettingsArguments, ReadsEveryParameter)
+{
+  const URAFTSettings read = ReadURAFTSettings(
+    Parse({ "--model", "m.pt", "--device", "cuda", "--threads", "3", "--iterations", "6", "--skipZeroMotionCalibration",
+            "--precision", "float32", "--networkScale", "0.75", "--residualPasses", "1", "--fieldRefinement", "none" }));
+  EXPECT_EQ(read.modelFileName, "m.pt");
+  EXPECT_EQ(read.device, "cuda");
+  EXPECT_EQ(read.threads, 3);
+  EXPECT_EQ(read.iterations, 6u);
+  EXPECT_FALSE(read.zeroMotionCalibration);
+  EXPECT_EQ(read.precision, InferencePrecision::Float32);
+  EXPECT_EQ(read.networkScale, 0.75);
+  EXPECT_EQ(read.residualPasses, 1);
+  EXPECT_EQ(read.fieldRefinement.method, FieldRefinement::None);
+}
+
+TEST(URAFTSettingsArguments, ValuesOutOfRangeAreUsageErrors)
+{
+  EXPECT_THROW(ReadURAFTSettings(Parse({ "--residualPasses", "-2" })), UsageError);
+}
