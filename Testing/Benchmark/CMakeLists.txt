@@ -34,7 +34,8 @@ add_test(NAME URAFTBenchmarkRecordingsSmoke
     -DMEMORY=OFF
     "-DEXTRA=--dataDirectory;${URAFT_SHARED_DATA_DIR}"
     -P ${CMAKE_CURRENT_SOURCE_DIR}/RunBenchmarkSmokeTest.cmake)
-set_tests_properties(URAFTBenchmarkRecordingsSmoke PROPERTIES LABELS "SharedData;benchmark" TIMEOUT 600)
+set_tests_properties(URAFTBenchmarkRecordingsSmoke PROPERTIES LABELS "SharedData;benchmark" TIMEOUT 600
+  SKIP_REGULAR_EXPRESSION "Skipped: No recordings")
 
 if(benchmark_FOUND)
   add_executable(URAFTMicroBenchmarks URAFTMicroBenchmarks.cxx)

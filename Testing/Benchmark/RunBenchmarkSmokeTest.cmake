@@ -35,6 +35,9 @@ foreach(label "Demons (Thirion)" "OpenCV DIS (medium)")
   endif()
 endforeach()
 string(FIND "${output}" "No recordings" skipped)
+if(NOT skipped EQUAL -1)
+  message("Skipped: No recordings to measure on (the shared data folder is absent)") # CTest reports it as skipped
+endif()
 foreach(key demons dis)
   if(NOT skipped EQUAL -1)
     break() # no data set to measure on: only the summary rows exist

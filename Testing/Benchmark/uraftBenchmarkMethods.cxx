@@ -10,6 +10,7 @@
 #include <opencv2/core.hpp>
 #include <opencv2/video/tracking.hpp>
 
+#include <algorithm>
 #include <cstdlib>
 #include <fstream>
 #include <sstream>
@@ -105,7 +106,9 @@ public:
   {
     // A sequence's pairs share one fixed image: FlowEstimator::Estimate encodes it once.
     const torch::Tensor start = initial ? DisplacementFieldToFlow(initial) : torch::Tensor();
-    m_Settings.ApplyTo(m_Estimator, initial != nullptr);
+    const auto size = pair.fixed->GetLargestPossibleRegion().GetSize();
+    m_Settings.Resolve(m_Refiner != nullptr, static_cast<long>(std::min(size[0], size[1])))
+      .ApplyTo(m_Estimator, initial != nullptr);
     auto flow = m_Estimator.Estimate(ImageToTensor(pair.fixed), ImageToTensor(pair.moving), start);
     if (m_Refiner)
     {

@@ -234,19 +234,24 @@ TEST(CommandLineRunModule, AcceptsWritableOutputsAndLeavesNothingBehind)
   EXPECT_TRUE(std::filesystem::is_empty(folder.Path()));
 }
 
-TEST(CommandLineRunModule, RejectsReadOnlyFolder)
+TEST(CommandLineRunModule, RejectsAFolderNobodyCanWriteIn)
 {
-  if (::geteuid() == 0)
-  {
-    GTEST_SKIP() << "permissions do not apply to root";
-  }
-  const ScopedTemporaryFolder folder("read-only");
-  std::filesystem::permissions(folder.Path(), std::filesystem::perms::owner_read | std::filesystem::perms::owner_exec);
-  const ModuleRun run = RunTestModule({ "a.mha", "b.mha", "-t", (folder.Path() / "t.h5").string() });
-  std::filesystem::permissions(folder.Path(), std::filesystem::perms::owner_all);
+  // /proc takes no new files, not even from root (how CI runs).
+  const ModuleRun run = RunTestModule({ "a.mha", "b.mha", "-t", "/proc/uraft-t.h5" });
   EXPECT_EQ(run.exitCode, 1);
   EXPECT_FALSE(run.bodyCalled);
-  EXPECT_NE(run.err.find("Permission denied"), std::string::npos) << run.err;
+  ExpectOneErrorLine(run, "cannot write /proc/uraft-t.h5: No such file or directory");
+  if (::geteuid() != 0) // a read-only folder, for other users
+  {
+    const ScopedTemporaryFolder folder("read-only");
+    std::filesystem::permissions(folder.Path(),
+                                 std::filesystem::perms::owner_read | std::filesystem::perms::owner_exec);
+    const ModuleRun readOnly = RunTestModule({ "a.mha", "b.mha", "-t", (folder.Path() / "t.h5").string() });
+    std::filesystem::permissions(folder.Path(), std::filesystem::perms::owner_all);
+    EXPECT_EQ(readOnly.exitCode, 1);
+    EXPECT_FALSE(readOnly.bodyCalled);
+    EXPECT_NE(readOnly.err.find("Permission denied"), std::string::npos) << readOnly.err;
+  }
 }
 
 namespace

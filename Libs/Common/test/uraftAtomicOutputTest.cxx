@@ -151,16 +151,18 @@ TEST(CommandLineCheckWritable, NamesThePathAndTheReason)
   EXPECT_THROW(CheckWritable(""), std::runtime_error);
 }
 
-TEST(CommandLineCheckWritable, RejectsReadOnlyFolder)
+TEST(CommandLineCheckWritable, RejectsAFolderNobodyCanWriteIn)
 {
-  if (::geteuid() == 0)
+  // /proc takes no new files, not even from root (how CI runs); a read-only folder, for other users.
+  EXPECT_THROW(CheckWritable("/proc/uraft-write-check.mha"), std::runtime_error);
+  EXPECT_THROW(AtomicOutput("/proc/uraft-write-check.mha"), std::runtime_error);
+  if (::geteuid() != 0)
   {
-    GTEST_SKIP() << "permissions do not apply to root";
+    const ScopedTemporaryFolder folder("writable-read-only");
+    fs::permissions(folder.Path(), fs::perms::owner_read | fs::perms::owner_exec);
+    EXPECT_THROW(CheckWritable(folder.Path() / "a.mha"), std::runtime_error);
+    fs::permissions(folder.Path(), fs::perms::owner_all);
   }
-  const ScopedTemporaryFolder folder("writable-read-only");
-  fs::permissions(folder.Path(), fs::perms::owner_read | fs::perms::owner_exec);
-  EXPECT_THROW(CheckWritable(folder.Path() / "a.mha"), std::runtime_error);
-  fs::permissions(folder.Path(), fs::perms::owner_all);
 }
 
 TEST(AtomicOutputGroup, CommitsEveryWrittenOutputOrNone)

@@ -10,6 +10,7 @@
 #include "uraftImageIO.h"
 #include "uraftTensorImageBridge.h"
 
+#include <algorithm>
 #include <sstream>
 
 namespace itk
@@ -196,7 +197,9 @@ URAFTImageRegistrationFilter<TFixedImage, TMovingImage, TDisplacementField>::Gen
   torch::Tensor flow;
   try
   {
-    m_Settings.Resolve(m_FieldRefiner != nullptr).ApplyTo(*estimator, initialFlow.defined());
+    const auto size = fixed->GetLargestPossibleRegion().GetSize();
+    const long shorterSide = static_cast<long>(std::min(size[0], size[1]));
+    m_Settings.Resolve(m_FieldRefiner != nullptr, shorterSide).ApplyTo(*estimator, initialFlow.defined());
     flow = estimator->Estimate(uraft::ImageToTensor(fixed), uraft::ImageToTensor(moving), initialFlow);
   }
   catch (const std::exception & error)

@@ -20,6 +20,10 @@ struct URAFTSettings
 {
   static constexpr double AutomaticNetworkScale = 0.0;
   static constexpr int AutomaticResidualPasses = -1;
+  /** The automatic half resolution is kept only where the network still sees this many pixels on the shorter side:
+   *  its correlation pyramid needs 8 cells of its 1/8 grid (a 48-pixel sequence drifted to 4 times its true motion
+   *  at half resolution). */
+  static constexpr long HalfResolutionMinimumSide = 64;
 
   /** Model file; empty: the shipped model (DefaultModelPath). */
   std::string modelFileName;
@@ -38,7 +42,8 @@ struct URAFTSettings
   /** Arithmetic of the network (InferencePrecision). */
   InferencePrecision precision = InferencePrecision::Auto;
   /** Fraction of the fixed image's resolution the network sees, in (0, 4]; AutomaticNetworkScale: one half when a
-   *  full-resolution refinement follows, which restores the detail, full resolution for the network alone. */
+   *  full-resolution refinement follows, which restores the detail, unless that leaves the network fewer than
+   *  HalfResolutionMinimumSide pixels; full resolution for the network alone. */
   double networkScale = AutomaticNetworkScale;
   /** Passes of the network over what its own field leaves (FlowEstimator::SetResidualPasses); they recover the
    *  detail of the 1/8-resolution grid when no refinement follows. AutomaticResidualPasses: two for the network
@@ -52,8 +57,9 @@ struct URAFTSettings
   /** These settings with every automatic choice made for the refinement set. Throws std::invalid_argument for a
    *  value out of range. */
   URAFTSettings Resolve() const { return Resolve(fieldRefinement.method != FieldRefinement::None); }
-  /** The same, for a registration whose field is refined or not (the filter's refiner may be set as an object). */
-  URAFTSettings Resolve(bool refined) const;
+  /** The same, for a registration whose field is refined or not (the filter's refiner may be set as an object), of
+   *  images whose shorter side has this many pixels (0: not known, taken as large). */
+  URAFTSettings Resolve(bool refined, long shorterSide = 0) const;
   /** Refinement iterations of one registration, started from a neighbour's field or not (0: the model's). */
   unsigned int IterationsFor(bool warmStarted) const;
   /** Gives an estimator the network's settings, resolved (Resolve()), for a registration warm-started or not. */

@@ -11,12 +11,13 @@ namespace uraft
 {
 
 URAFTSettings
-URAFTSettings::Resolve(bool refined) const
+URAFTSettings::Resolve(bool refined, long shorterSide) const
 {
   URAFTSettings resolved = *this;
   if (networkScale == AutomaticNetworkScale)
   {
-    resolved.networkScale = refined ? 0.5 : 1.0;
+    const bool halfIsLargeEnough = shorterSide == 0 || shorterSide >= 2 * HalfResolutionMinimumSide;
+    resolved.networkScale = refined && halfIsLargeEnough ? 0.5 : 1.0;
   }
   if (residualPasses == AutomaticResidualPasses)
   {

@@ -171,6 +171,7 @@ TEST(URAFTImageRegistrationFilter, RefinesTheNetworksFieldByDenseInverseSearchBy
 TEST(URAFTImageRegistrationFilter, TheNetworkRunsAtHalfResolutionBeforeARefinementUnlessToldOtherwise)
 {
   synthetic::Grid grid;
+  grid.ny = 128; // the half resolution still leaves the network 64 pixels
   const auto fixed = synthetic::MakeSpeckleImage(grid);
   const auto moving = synthetic::MakeSpeckleImage(grid, 8);
   auto run = [&](FieldRefinement refinement, double scale) {
@@ -188,6 +189,14 @@ TEST(URAFTImageRegistrationFilter, TheNetworkRunsAtHalfResolutionBeforeARefineme
   EXPECT_EQ(run(FieldRefinement::DenseInverseSearch, 0.0), 0.5);
   EXPECT_EQ(run(FieldRefinement::None, 0.0), 1.0);
   EXPECT_EQ(run(FieldRefinement::None, 0.75), 0.75);
+  {
+    // Frames whose half would leave the network fewer pixels are registered at full resolution.
+    synthetic::Grid small = grid;
+    small.ny = 2 * URAFTSettings::HalfResolutionMinimumSide - 2;
+    auto filter = UntrainedFilter(synthetic::MakeSpeckleImage(small), synthetic::MakeSpeckleImage(small, 8));
+    filter->Update();
+    EXPECT_EQ(filter->GetFlowEstimator()->GetNetworkScale(), 1.0);
+  }
 
   auto tooLarge = UntrainedSettings();
   tooLarge.networkScale = 5.0;

@@ -17,6 +17,10 @@ TEST(URAFTSettings, ResolveChoosesTheNetworksScaleAndPassesForTheRefinement)
   EXPECT_EQ(refined.residualPasses, URAFTSettings::AutomaticResidualPasses);
   EXPECT_EQ(refined.Resolve().networkScale, 0.5); // the refinement restores the detail
   EXPECT_EQ(refined.Resolve().residualPasses, 0);
+  // Not below the side the network's correlation pyramid needs.
+  EXPECT_EQ(refined.Resolve(true, 2 * URAFTSettings::HalfResolutionMinimumSide).networkScale, 0.5);
+  EXPECT_EQ(refined.Resolve(true, 2 * URAFTSettings::HalfResolutionMinimumSide - 1).networkScale, 1.0);
+  EXPECT_EQ(refined.Resolve(true, 48).networkScale, 1.0);
 
   URAFTSettings alone;
   alone.fieldRefinement.method = FieldRefinement::None;

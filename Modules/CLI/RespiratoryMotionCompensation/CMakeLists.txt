@@ -8,7 +8,7 @@ if(BUILD_TESTING)
   # Runs the executable on simulated sequences and checks every output.
   uraft_add_gtest(RespiratoryMotionCompensationCLITests
     SOURCES test/RespiratoryMotionCompensationCLITest.cxx
-    LIBRARIES URAFTCommon URAFTSimulation URAFTNetwork opencv_core opencv_imgcodecs)
+    LIBRARIES URAFTCommon URAFTSimulation URAFTMetrics URAFTNetwork opencv_core opencv_imgcodecs)
   target_compile_definitions(RespiratoryMotionCompensationCLITests PRIVATE
     RESPIRATORY_MOTION_COMPENSATION_EXECUTABLE="$<TARGET_FILE:RespiratoryMotionCompensation>")
   add_dependencies(RespiratoryMotionCompensationCLITests RespiratoryMotionCompensation)

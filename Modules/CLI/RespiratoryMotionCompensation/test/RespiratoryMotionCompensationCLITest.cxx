@@ -1,4 +1,5 @@
 #include "uraftModelFile.h"
+#include "uraftRegistrationMetrics.h"
 #include "uraftRespiratorySimulation.h"
 #include "uraftSequenceIO.h"
 
@@ -12,8 +13,10 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <iostream>
 #include <map>
 #include <sstream>
+#include <set>
 #include <string>
 #include <sys/wait.h>
 #include <vector>
@@ -95,6 +98,33 @@ std::string MissingModel()
   }
 }
 
+/** Written fields against a simulation's ground truth: the mean EPE and the mean true displacement, both over the
+ *  frames but the reference, in mm. */
+struct TruthComparison
+{
+  double fieldError = 0.0;
+  double trueDisplacement = 0.0;
+};
+
+TruthComparison AgainstTruth(const DisplacementFieldSequence & fields, const RespiratorySimulation & simulation)
+{
+  TruthComparison result;
+  const auto & truth = simulation.groundTruth.fields;
+  EXPECT_EQ(fields.fields.size(), truth.size());
+  const std::size_t frames = std::min(fields.fields.size(), truth.size());
+  MetricRegion region;
+  region.borderMargin = 4;
+  for (std::size_t i = 1; i < frames; ++i)
+  {
+    result.fieldError += EndPointError(fields.fields[i], truth[i], region).mean / static_cast<double>(frames - 1);
+    result.trueDisplacement += MeanDisplacementMagnitude(truth[i]) / static_cast<double>(frames - 1);
+  }
+  return result;
+}
+
+/** U-RAFT's fields' EPE as a share of the true motion on the 48-pixel test sequence: 0.24 today. */
+constexpr double FieldErrorShare = 0.35;
+
 class RespiratoryMotionCompensationCLI : public ::testing::Test
 {
 protected:
@@ -165,17 +195,27 @@ protected:
              "--outputReport",    Path("report"),              "--returnparameterfile",             Path("return.txt") };
   }
 
-  /** A bad run: a one-line error, an exit code in 1..127, and nothing written. */
-  void ExpectCleanFailure(const Result & r, const std::string & messagePart) const
+  /** Every entry of the test's folder, hidden ones included. */
+  std::set<std::string> Entries() const
   {
-    EXPECT_GE(r.exitCode, 1) << r.err;
-    EXPECT_LE(r.exitCode, 127) << r.err;
+    std::set<std::string> names;
+    for (const auto & entry : fs::recursive_directory_iterator(m_Folder))
+    {
+      names.insert(fs::relative(entry.path(), m_Folder).string());
+    }
+    return names;
+  }
+
+  /** A bad run: the exit code of its kind of failure (2 for a usage error, 1 for bad input), a one-line error, and
+   *  nothing written: the folder holds what it held before. */
+  void ExpectCleanFailure(const std::vector<std::string> & args, int exitCode, const std::string & messagePart) const
+  {
+    const auto before = Entries();
+    const Result r = Run(args);
+    EXPECT_EQ(r.exitCode, exitCode) << r.err;
     EXPECT_EQ(Lines(r.err).size(), 1u) << r.err;
     EXPECT_NE(r.err.find(messagePart), std::string::npos) << r.err;
-    for (const char * name : { "compensated.igs.mha", "fields.mha", "table.csv", "spectrum.csv", "report", "return.txt" })
-    {
-      EXPECT_FALSE(fs::exists(m_Folder / name)) << name;
-    }
+    EXPECT_EQ(Entries(), before) << "the failed run left files behind";
   }
 
   fs::path m_Folder;
@@ -264,12 +304,16 @@ TEST_F(RespiratoryMotionCompensationCLI, EndToEndWritesEveryOutput)
   {
     EXPECT_EQ(values.count(name), 1u) << name;
   }
-  EXPECT_GT(values.at("meanDisplacementBefore"), 0.2);
   EXPECT_LT(values.at("meanDisplacementAfter"), values.at("meanDisplacementBefore"));
-  EXPECT_GT(values.at("reductionPercent"), 30.0);
   EXPECT_NEAR(values.at("respirationRate"), 60.0 * values.at("dominantFrequency"), 1e-6);
-  EXPECT_GT(values.at("respirationRate"), 4.0);
-  EXPECT_LT(values.at("respirationRate"), 40.0);
+
+  // Against the truth: the written fields are the simulation's, and the mean displacement before compensation is
+  // the true one (the rate of so short a sequence is measured in ModelQualityURAFTEndToEnd).
+  const auto truth = AgainstTruth(fields, simulation);
+  std::cout << "demons: fields' EPE " << truth.fieldError << " mm for a true mean displacement of "
+            << truth.trueDisplacement << " mm\n";
+  EXPECT_LT(truth.fieldError, 0.5 * truth.trueDisplacement);
+  EXPECT_NEAR(values.at("meanDisplacementBefore"), truth.trueDisplacement, 0.25 * truth.trueDisplacement);
 }
 
 TEST_F(RespiratoryMotionCompensationCLI, PlainVolumeWithFrameRateReferenceAndTrackedPoint)
@@ -315,7 +359,7 @@ TEST_F(RespiratoryMotionCompensationCLI, OneFrameSequenceFailsCleanly)
   Simulate(1, "single.igs.mha");
   auto args = AllOutputs();
   args.insert(args.begin(), { "--inputSequence", Path("single.igs.mha"), "--registrationMethod", "demons" });
-  ExpectCleanFailure(Run(args), "frame");
+  ExpectCleanFailure(args, 1, "frame");
 }
 
 TEST_F(RespiratoryMotionCompensationCLI, NonPositiveFrameRateFailsCleanly)
@@ -326,19 +370,19 @@ TEST_F(RespiratoryMotionCompensationCLI, NonPositiveFrameRateFailsCleanly)
     auto args = AllOutputs();
     args.insert(args.begin(), { "--inputSequence", Path("input.igs.mha"), "--registrationMethod", "demons",
                                 "--frameRate", rate });
-    ExpectCleanFailure(Run(args), "frame");
+    ExpectCleanFailure(args, 2, "frame");
   }
 }
 
 TEST_F(RespiratoryMotionCompensationCLI, ReferenceFrameOutOfRangeFailsCleanly)
 {
   Simulate(6);
-  for (const char * reference : { "6", "-1" })
+  for (const auto & [reference, exitCode] : { std::pair{ "6", 1 }, std::pair{ "-1", 2 } })
   {
     auto args = AllOutputs();
     args.insert(args.begin(), { "--inputSequence", Path("input.igs.mha"), "--registrationMethod", "demons",
                                 "--referenceFrame", reference });
-    ExpectCleanFailure(Run(args), "referenceFrame");
+    ExpectCleanFailure(args, exitCode, "referenceFrame");
   }
 }
 
@@ -347,21 +391,21 @@ TEST_F(RespiratoryMotionCompensationCLI, OtherBadInputsFailCleanly)
   Simulate(6);
   auto args = AllOutputs();
   args.insert(args.begin(), { "--inputSequence", Path("missing.igs.mha"), "--registrationMethod", "demons" });
-  ExpectCleanFailure(Run(args), "missing.igs.mha");
+  ExpectCleanFailure(args, 1, "missing.igs.mha");
 
   args = AllOutputs();
   args.insert(args.begin(), { "--inputSequence", Path("input.igs.mha"), "--registrationMethod", "bspline" });
-  ExpectCleanFailure(Run(args), "bspline");
+  ExpectCleanFailure(args, 2, "bspline");
 
   args = AllOutputs();
   args.insert(args.begin(), { "--inputSequence", Path("input.igs.mha"), "--registrationMethod", "demons",
                               "--trackPoint", "500,500" });
-  ExpectCleanFailure(Run(args), "outside");
+  ExpectCleanFailure(args, 1, "outside");
 
   args = AllOutputs();
   args.insert(args.begin(), { "--inputSequence", Path("input.igs.mha"), "--registrationMethod", "demons",
                               "--trackPoint", "1,2,3" });
-  ExpectCleanFailure(Run(args), "trackPoint");
+  ExpectCleanFailure(args, 2, "trackPoint");
 }
 
 TEST_F(RespiratoryMotionCompensationCLI, URAFTWithAMissingModelFailsCleanly)
@@ -369,7 +413,7 @@ TEST_F(RespiratoryMotionCompensationCLI, URAFTWithAMissingModelFailsCleanly)
   Simulate(6);
   auto args = AllOutputs();
   args.insert(args.begin(), { "--inputSequence", Path("input.igs.mha"), "--model", Path("nothing.pt") });
-  ExpectCleanFailure(Run(args), "nothing.pt");
+  ExpectCleanFailure(args, 1, "nothing.pt");
 }
 
 TEST_F(RespiratoryMotionCompensationCLI, ModelQualityURAFTEndToEnd)
@@ -378,15 +422,22 @@ TEST_F(RespiratoryMotionCompensationCLI, ModelQualityURAFTEndToEnd)
   {
     GTEST_SKIP() << "no U-RAFT model: " << missing;
   }
-  Simulate(16);
+  // 30 s: enough breaths for the rate to be measured within half a breath per minute.
+  const RespiratorySimulation simulation = Simulate(240);
   std::vector<std::string> args = { "--inputSequence", Path("input.igs.mha") }; // uraft is the default method
   const auto outputs = AllOutputs();
   args.insert(args.end(), outputs.begin(), outputs.end());
   const Result r = Run(args);
   ASSERT_EQ(r.exitCode, 0) << r.err;
   const auto values = ReturnParameters(Path("return.txt"));
-  EXPECT_GT(values.at("reductionPercent"), 30.0);
   EXPECT_TRUE(fs::exists(m_Folder / "report" / "frames.png"));
+  const auto truth = AgainstTruth(ReadDisplacementFieldSequence(Path("fields.mha")), simulation);
+  std::cout << "U-RAFT: fields' EPE " << truth.fieldError << " mm for a true mean displacement of "
+            << truth.trueDisplacement << " mm; rate " << values.at("respirationRate") << " breaths/min (true "
+            << simulation.respirationRate << ")\n";
+  EXPECT_LT(truth.fieldError, FieldErrorShare * truth.trueDisplacement);
+  EXPECT_NEAR(values.at("respirationRate"), simulation.respirationRate, 0.5);
+  EXPECT_NEAR(values.at("meanDisplacementBefore"), truth.trueDisplacement, 0.25 * truth.trueDisplacement);
 }
 
 } // namespace
