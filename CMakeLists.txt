@@ -24,16 +24,18 @@ include(CTest)
 set(URAFT_SHARED_DATA_DIR "${PROJECT_SOURCE_DIR}/../shared/data" CACHE PATH "Folder holding the PLUS sample recordings")
 
 # ---- Dependencies (Debian 12 packages; see Resources/Scripts/install-dependencies.sh)
-find_package(ITK 5.2 REQUIRED COMPONENTS
+set(URAFT_ITK_COMPONENTS
   ITKCommon ITKIOImageBase ITKIOMeta ITKIONRRD ITKIONIFTI ITKIOPNG ITKIOJPEG ITKIOGDCM ITKIOTransformBase
   ITKIOTransformHDF5 ITKIOTransformInsightLegacy ITKImageGrid ITKImageFunction ITKImageIntensity ITKImageFilterBase
   ITKDisplacementField ITKPDEDeformableRegistration ITKImageCompare ITKSmoothing ITKTransform ITKStatistics
-  ITKThresholding ITKImageFeature ITKIOImageBase ITKTestKernel)
+  ITKThresholding ITKImageFeature ITKTestKernel)
+find_package(ITK 5.2 REQUIRED COMPONENTS ${URAFT_ITK_COMPONENTS})
 include(${ITK_USE_FILE})
 # As system headers, so the project's warnings stay about the project's code.
 include_directories(SYSTEM ${ITK_INCLUDE_DIRS})
-find_package(VTK 9.1 REQUIRED COMPONENTS
+set(URAFT_VTK_COMPONENTS
   CommonCore CommonDataModel CommonExecutionModel CommonMath CommonTransforms FiltersGeneral FiltersHybrid ImagingCore IOImage)
+find_package(VTK 9.1 REQUIRED COMPONENTS ${URAFT_VTK_COMPONENTS})
 find_package(Torch REQUIRED)
 find_package(OpenMP REQUIRED) # LibTorch's CPU threads; OpenCV's parallel loops are run on them
 find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc video videoio)
@@ -122,6 +124,7 @@ function(uraft_add_gtest name)
 endfunction()
 
 add_subdirectory(Libs)
+include(CMake/URAFTPackage.cmake)
 add_subdirectory(Modules)
 if(BUILD_TESTING)
   add_subdirectory(Testing)

@@ -33,3 +33,16 @@ uraft_add_gtest(URAFTFormatTests
 
 # ---- Benchmarks of the registration methods (accuracy, speed, memory)
 add_subdirectory(Benchmark)
+
+# ---- The installed package: find_package(URAFT) from an outside project, whose installed program registers a pair
+if(TARGET SimulateRespiratoryUltrasound)
+  add_test(NAME URAFTPackageInstallAndUse
+    COMMAND ${CMAKE_COMMAND}
+      -DBUILD_DIR=${PROJECT_BINARY_DIR}
+      -DSOURCE_DIR=${CMAKE_CURRENT_SOURCE_DIR}/Package
+      -DWORK=${CMAKE_CURRENT_BINARY_DIR}/package
+      -DSIMULATOR=$<TARGET_FILE:SimulateRespiratoryUltrasound>
+      -DGENERATOR=${CMAKE_GENERATOR}
+      -P ${CMAKE_CURRENT_SOURCE_DIR}/Package/RunPackageTest.cmake)
+  set_tests_properties(URAFTPackageInstallAndUse PROPERTIES LABELS "package" TIMEOUT 900)
+endif()
