@@ -537,12 +537,7 @@ ProcessResult RunHosted(const DiscoveredModule & module, const CommandLine & com
   {
     return ::testing::AssertionFailure() << module.name << " did not exit: " << result.Describe() << context;
   }
-  if (result.exitCode < 1 || result.exitCode > 127)
-  {
-    return ::testing::AssertionFailure() << module.name << " ended with " << result.Describe()
-                                         << ", expected an exit code in 1..127" << context;
-  }
-  if (exitCode != 0 && result.exitCode != exitCode)
+  if (result.exitCode != exitCode)
   {
     return ::testing::AssertionFailure() << module.name << " ended with " << result.Describe() << ", expected exit "
                                          << exitCode << context;
@@ -670,7 +665,7 @@ ProcessResult RunHosted(const DiscoveredModule & module, const CommandLine & com
   {
     return SucceedsAsAHostExpects(module, commandLine, result, folder);
   }
-  return FailsCleanly(module, result, folder);
+  return FailsCleanly(module, result, folder, 1); // input the module cannot use
 }
 
 void WriteText(const fs::path & path, const std::string & text)

@@ -101,11 +101,11 @@ DataKind KindOf(const cli::ParameterDescription & parameter);
 ProcessResult RunHosted(const DiscoveredModule & module, const CommandLine & commandLine, const RunFolder & folder,
                   double timeoutSeconds = 900.0);
 
-/** The expectations on a failing run: exit code 1..127 (`exitCode` exactly when non-zero), not a signal nor the
- *  timeout, exactly one line on stderr, starting `<Name>: error: `, without a stack trace or "terminate called",
- *  and nothing left in out/ but what the host made. */
+/** The expectations on a failing run: the exit code of its kind of failure (2 for a usage error, 1 for input or
+ *  output the module cannot use; RunModule), not a signal nor the timeout, exactly one line on stderr, starting
+ *  `<Name>: error: `, without a stack trace or "terminate called", and nothing left in out/ but what the host made. */
 ::testing::AssertionResult FailsCleanly(const DiscoveredModule & module, const ProcessResult & result,
-                                        const RunFolder & folder, int exitCode = 0);
+                                        const RunFolder & folder, int exitCode);
 
 /** Either a clean failure or a success whose outputs (all in out/) can be read and hold finite values and whose
  *  return parameters are all present. Meant for unusual but legal input (constant or tiny images). */

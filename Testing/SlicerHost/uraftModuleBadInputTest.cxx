@@ -169,7 +169,7 @@ TEST(URAFTRegistrationBadInput, MissingModelFile)
   Case c(*module);
   c.commandLine.Set("registrationMethod", "uraft");
   c.commandLine.Set("model", c.In("no-such-model.pt").string());
-  EXPECT_TRUE(FailsCleanly(*module, c.Run(), c.folder));
+  EXPECT_TRUE(FailsCleanly(*module, c.Run(), c.folder, 1));
 }
 
 TEST(URAFTRegistrationBadInput, UraftMethodWithoutModel)
@@ -458,7 +458,7 @@ TEST(RespiratoryMotionCompensationBadInput, OneFrameSequence)
   ASSERT_FALSE(input.empty()) << "no sequence input";
   WriteSequence(MakeSequence(1, 80, 72), c.In("one-frame.igs.mha"), true);
   c.commandLine.Set(input, c.In("one-frame.igs.mha").string());
-  EXPECT_TRUE(FailsCleanly(*module, c.Run(), c.folder));
+  EXPECT_TRUE(FailsCleanly(*module, c.Run(), c.folder, 1));
 }
 
 TEST(RespiratoryMotionCompensationBadInput, NonPositiveFrameRateInTheFile)
@@ -478,7 +478,7 @@ TEST(RespiratoryMotionCompensationBadInput, NonPositiveFrameRateInTheFile)
       c.commandLine.Set(rate, *p->defaultValue);
     }
   }
-  EXPECT_TRUE(FailsCleanly(*module, c.Run(), c.folder));
+  EXPECT_TRUE(FailsCleanly(*module, c.Run(), c.folder, 1));
 }
 
 TEST(RespiratoryMotionCompensationBadInput, NonPositiveFrameRateFlag)
@@ -494,7 +494,7 @@ TEST(RespiratoryMotionCompensationBadInput, NonPositiveFrameRateFlag)
     SCOPED_TRACE(value);
     Case c(*module);
     c.commandLine.Set(rate, value);
-    EXPECT_TRUE(FailsCleanly(*module, c.Run(), c.folder));
+    EXPECT_TRUE(FailsCleanly(*module, c.Run(), c.folder, 2)); // a usage error
   }
 }
 

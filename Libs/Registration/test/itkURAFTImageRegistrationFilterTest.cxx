@@ -269,6 +269,25 @@ TEST(URAFTImageRegistrationFilter, ResamplesAMovingImageOnAnotherGrid)
   filter->SetSettings(UntrainedSettings());
   filter->Update();
   EXPECT_TRUE(SameGrid(filter->GetOutput(), fixed));
+
+  // The values: a known translation in mm survives the moving image's other grid (finer, shifted).
+  const double anywhere[2] = { 0.0, 0.0 };
+  const double shift[2] = { 0.6, -0.4 };
+  const auto onFixedGrid = synthetic::MakeSpeckleImage(grid, 5);
+  const auto translation = synthetic::MakeBumpField(onFixedGrid, anywhere, shift, 1e9);
+  synthetic::Grid finer = grid;
+  finer.nx = 2 * grid.nx;
+  finer.ny = 2 * grid.ny;
+  finer.spacing[0] = 0.5 * grid.spacing[0];
+  finer.spacing[1] = 0.5 * grid.spacing[1];
+  finer.origin[0] = grid.origin[0] - 1.1;
+  auto translated = UntrainedFilter(synthetic::Warp(onFixedGrid, translation),
+                                    ResampleOntoGrid(onFixedGrid, synthetic::MakeSpeckleImage(finer)));
+  translated->Update();
+  MetricRegion interior;
+  interior.borderMargin = 12;
+  const auto error = EndPointError(translated->GetOutput(), translation, interior).mean;
+  EXPECT_LT(error, 0.1 * std::hypot(shift[0], shift[1])) << error << " mm";
 }
 
 TEST(URAFTImageRegistrationFilter, ErrorsAreClearExceptions)

@@ -229,6 +229,14 @@ TEST(DemonsRegistration, InitialFieldAndProgress)
   {
     EXPECT_GE(progress[i] + 1e-6f, progress[i - 1]) << i;
   }
+
+  // The initial field is used: one iteration per level from the truth stays near it, from zero it does not.
+  p.iterations = { 1, 1 };
+  const Errors fromTruth = Evaluate(c, RegisterWithDemons(c.fixed, c.moving, p), "one iteration from the truth");
+  p.initialField = nullptr;
+  const Errors fromZero = Evaluate(c, RegisterWithDemons(c.fixed, c.moving, p), "one iteration from zero");
+  EXPECT_LT(fromTruth.estimated, 0.5 * fromZero.estimated)
+    << "from the truth " << fromTruth.estimated << ", from zero " << fromZero.estimated;
 }
 
 TEST(DemonsRegistration, RejectsBadParameters)
