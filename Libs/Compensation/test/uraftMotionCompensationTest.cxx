@@ -3,6 +3,8 @@
 #include "uraftImageIO.h"
 #include "uraftImageSimilarity.h"
 #include "uraftModelFile.h"
+#include "uraftFlowEstimator.h"
+#include "uraftRAFT.h"
 #include "uraftRegistrationMetrics.h"
 #include "uraftRespiratorySimulation.h"
 
@@ -96,11 +98,26 @@ std::string MissingModel()
   }
 }
 
-void CheckAccuracy(Tissue tissue, CompensationMethod method)
+/** The shipped model's architecture and inference settings with freshly initialised weights: the control that a
+ *  model-quality figure must clearly beat to measure the model. */
+std::shared_ptr<FlowEstimator> UntrainedModel()
+{
+  Model model = LoadModel(DefaultModelPath());
+  torch::manual_seed(0);
+  model.network = RAFT(RAFTConfiguration::For(model.metadata.variant));
+  return std::make_shared<FlowEstimator>(model);
+}
+
+/** Compensates the tissue's breathing sequence and checks it against the truth; returns the share of the true motion
+ *  removed. `uraft` and `estimator` (null: the settings' model) apply to CompensationMethod::URAFT. */
+double CheckAccuracy(Tissue tissue, CompensationMethod method, const URAFTSettings & uraft = {},
+                     std::shared_ptr<FlowEstimator> estimator = {})
 {
   const RespiratorySimulation simulation = SimulateRespiratoryUltrasound(Breathing(tissue));
   CompensationParameters parameters;
   parameters.method = method;
+  parameters.uraft = uraft;
+  parameters.flowEstimator = std::move(estimator);
   parameters.region = Inner();
   parameters.computeResidual = false; // measured against the ground truth instead (and in the tests below)
   const CompensationResult result = CompensateRespiratoryMotion(simulation.sequence, parameters);
@@ -119,6 +136,14 @@ void CheckAccuracy(Tissue tissue, CompensationMethod method)
   EXPECT_NEAR(result.dominantFrequency * 60.0, result.respirationRate, 1e-9);
   EXPECT_GT(nccCompensated, ncc);
   EXPECT_NEAR(result.reduction.before, motion, 0.35 * motion);
+  return 1.0 - residual / motion;
+}
+
+URAFTSettings NetworkAlone()
+{
+  URAFTSettings settings;
+  settings.fieldRefinement.method = FieldRefinement::None;
+  return settings;
 }
 
 TEST(MotionCompensation, MethodNames)
@@ -147,7 +172,7 @@ TEST(MotionCompensation, ModelQualityURAFTLungCutsResidualMotionAndFindsTheRate)
   {
     GTEST_SKIP() << "no U-RAFT model: " << missing;
   }
-  CheckAccuracy(Tissue::Lung, CompensationMethod::URAFT);
+  EXPECT_GT(CheckAccuracy(Tissue::Lung, CompensationMethod::URAFT), 0.82); // today's 85.0 % (Docs/Results.md)
 }
 
 TEST(MotionCompensation, ModelQualityURAFTLiverCutsResidualMotionAndFindsTheRate)
@@ -156,7 +181,47 @@ TEST(MotionCompensation, ModelQualityURAFTLiverCutsResidualMotionAndFindsTheRate
   {
     GTEST_SKIP() << "no U-RAFT model: " << missing;
   }
-  CheckAccuracy(Tissue::Liver, CompensationMethod::URAFT);
+  EXPECT_GT(CheckAccuracy(Tissue::Liver, CompensationMethod::URAFT), 0.88); // today's 90.2 %
+}
+
+TEST(MotionCompensation, ModelQualityURAFTNetworkAloneBeatsItsUntrainedControl)
+{
+  if (const std::string missing = MissingModel(); !missing.empty())
+  {
+    GTEST_SKIP() << "no U-RAFT model: " << missing;
+  }
+  const double shipped = CheckAccuracy(Tissue::Lung, CompensationMethod::URAFT, NetworkAlone());
+  const RespiratorySimulation simulation = SimulateRespiratoryUltrasound(Breathing(Tissue::Lung));
+  CompensationParameters parameters;
+  parameters.uraft = NetworkAlone();
+  parameters.flowEstimator = UntrainedModel();
+  parameters.computeResidual = false;
+  parameters.region = Inner();
+  const auto [residual, motion] = ResidualAgainstTruth(RegisterSequence(simulation.sequence, parameters),
+                                                       simulation.groundTruth);
+  const double untrained = 1.0 - residual / motion;
+  std::cout << "lung, network alone: " << 100.0 * shipped << " % of the true motion removed, untrained "
+            << 100.0 * untrained << " %" << std::endl;
+  EXPECT_GT(shipped, 0.5);
+  EXPECT_GT(shipped, untrained + 0.3) << "the untrained network does nearly as well";
+}
+
+TEST(URAFTNetworkAcceptance, CompensationOwesItsAccuracyToTheNetwork)
+{
+  // The default pipeline over an untrained network must do clearly worse than over the shipped one; not yet true
+  // (the refinement does most of the work), so this runs only in the model-quality preset.
+  if (const std::string missing = MissingModel(); !missing.empty())
+  {
+    GTEST_SKIP() << "no U-RAFT model: " << missing;
+  }
+  for (const Tissue tissue : { Tissue::Lung, Tissue::Liver })
+  {
+    const double shipped = CheckAccuracy(tissue, CompensationMethod::URAFT);
+    const double untrained = CheckAccuracy(tissue, CompensationMethod::URAFT, {}, UntrainedModel());
+    EXPECT_GT(1.0 - untrained, 1.25 * (1.0 - shipped))
+      << ToString(tissue) << ": " << 100.0 * shipped << " % of the motion removed, untrained " << 100.0 * untrained
+      << " %: the untrained network does as well";
+  }
 }
 
 TEST(MotionCompensation, ModelQualityURAFTLeavesLessResidualMotionThanDemons)
