@@ -3,12 +3,11 @@
 
 // Synthetic test data for registration: a speckle-like image and a smooth known deformation.
 
+#include "uraftFrameWarp.h"
 #include "uraftImageTypes.h"
 
 #include "itkImageRegionIteratorWithIndex.h"
-#include "itkLinearInterpolateImageFunction.h"
 #include "itkSmoothingRecursiveGaussianImageFilter.h"
-#include "itkWarpImageFilter.h"
 
 #include <cmath>
 #include <random>
@@ -107,19 +106,10 @@ inline DisplacementFieldType::Pointer MakeBumpField(const itk::ImageBase<2> * gr
   return field;
 }
 
-/** out(x) = image(x + u(x)) on the field's grid (itk::WarpImageFilter, linear, zero outside). */
+/** out(x) = image(x + u(x)) on the field's grid (uraft::WarpFrame). */
 inline ImageType::Pointer Warp(const ImageType * image, const DisplacementFieldType * field)
 {
-  auto warp = itk::WarpImageFilter<ImageType, ImageType, DisplacementFieldType>::New();
-  warp->SetInput(image);
-  warp->SetDisplacementField(field);
-  warp->SetOutputParametersFromImage(field);
-  warp->SetInterpolator(itk::LinearInterpolateImageFunction<ImageType, double>::New());
-  warp->SetEdgePaddingValue(0.0f);
-  warp->Update();
-  ImageType::Pointer result = warp->GetOutput();
-  result->DisconnectPipeline();
-  return result;
+  return WarpFrame(image, field);
 }
 
 /** The physical centre of an image's grid. */
