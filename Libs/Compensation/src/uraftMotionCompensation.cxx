@@ -369,10 +369,54 @@ double MeanOverFrames(const std::vector<double> & perFrame, std::size_t referenc
   return count > 0 ? sum / static_cast<double>(count) : 0.0;
 }
 
-CompensationResult CompensateRespiratoryMotion(const ImageSequence & sequence, const CompensationParameters & settings,
-                                               const CompensationProgressCallback & callback)
+namespace
 {
-  CheckSequence(sequence, settings.referenceFrame);
+
+/** Reports the overall progress of CompensateRespiratoryMotion: registration and residual registration share its
+ *  first part equally, the analysis takes the rest. */
+class CompensationProgressReport
+{
+public:
+  CompensationProgressReport(const CompensationProgressCallback & callback, bool residual)
+    : m_Callback(callback)
+    , m_RegistrationShare(residual ? 0.48 : 0.9)
+  {}
+
+  /** Progress of a registering stage (Registration or Residual), `done` of `total` frames. */
+  void Frames(CompensationProgress::Stage stage, std::size_t done, std::size_t total) const
+  {
+    const double start = stage == CompensationProgress::Stage::Residual ? m_RegistrationShare : 0.0;
+    Report(stage, done, total, start + m_RegistrationShare * static_cast<double>(done) / static_cast<double>(total));
+  }
+  void Analysis(bool finished) const
+  {
+    Report(CompensationProgress::Stage::Analysis, finished ? 1 : 0, 1, finished ? 1.0 : 2.0 * m_RegistrationShare);
+  }
+
+private:
+  void Report(CompensationProgress::Stage stage, std::size_t done, std::size_t total, double fraction) const
+  {
+    if (m_Callback)
+    {
+      CompensationProgress progress;
+      progress.stage = stage;
+      progress.framesDone = done;
+      progress.framesTotal = total;
+      progress.fraction = std::clamp(fraction, 0.0, 1.0);
+      m_Callback(progress);
+    }
+  }
+
+  const CompensationProgressCallback & m_Callback;
+  double m_RegistrationShare;
+};
+
+/** Refuses a sequence, frame rate or tracked point the compensation cannot use, before any registration; sets the
+ *  result's frame rate and tracked point. */
+void CheckCompensationInput(const ImageSequence & sequence, const CompensationParameters & parameters,
+                            CompensationResult & result)
+{
+  CheckSequence(sequence, parameters.referenceFrame);
   const std::size_t n = sequence.frames.size();
   if (n < 2)
   {
@@ -382,8 +426,6 @@ CompensationResult CompensateRespiratoryMotion(const ImageSequence & sequence, c
   {
     throw std::invalid_argument("the sequence needs one time stamp per frame");
   }
-  CompensationParameters parameters = settings;
-  CompensationResult result;
   result.frameRate = parameters.frameRate > 0.0 ? parameters.frameRate : sequence.FrameRate();
   if (!(result.frameRate > 0.0) || !std::isfinite(result.frameRate))
   {
@@ -391,58 +433,33 @@ CompensationResult CompensateRespiratoryMotion(const ImageSequence & sequence, c
   }
   const ImageType * reference = sequence.frames[parameters.referenceFrame];
   result.trackPoint = parameters.trackPoint ? *parameters.trackPoint : GridCentre(reference);
-  {
-    // Fail early for a tracked point outside the image, before any registration.
-    DisplacementFieldSequence probe;
-    probe.fields.push_back(ZeroField(reference));
-    PointDisplacementCurve(probe, result.trackPoint);
-  }
-  if (parameters.method == CompensationMethod::URAFT && !parameters.flowEstimator)
-  {
-    // One network for the registration and the residual registration.
-    parameters.flowEstimator = LoadFlowEstimator(parameters.uraft);
-  }
+  DisplacementFieldSequence probe;
+  probe.fields.push_back(ZeroField(reference));
+  PointDisplacementCurve(probe, result.trackPoint); // throws for a point outside the image
+}
 
-  const double registrationShare = parameters.computeResidual ? 0.48 : 0.9;
-  auto report = [&](CompensationProgress::Stage stage, std::size_t done, std::size_t total, double fraction) {
-    if (callback)
-    {
-      CompensationProgress progress;
-      progress.stage = stage;
-      progress.framesDone = done;
-      progress.framesTotal = total;
-      progress.fraction = std::clamp(fraction, 0.0, 1.0);
-      callback(progress);
-    }
-  };
-
-  report(CompensationProgress::Stage::Registration, 0, n - 1, 0.0);
-  result.fields = RegisterSequence(sequence, parameters, [&](std::size_t done, std::size_t total) {
-    report(CompensationProgress::Stage::Registration, done, total,
-           registrationShare * static_cast<double>(done) / static_cast<double>(total));
+/** The compensated frames registered to the reference again: the motion compensation left. */
+void MeasureResidual(const CompensationParameters & parameters, const CompensationProgressReport & progress,
+                     CompensationResult & result)
+{
+  CompensationParameters residual = parameters;
+  residual.warmStart = false; // the residual is small and not smooth in time: every frame starts from zero
+  const std::size_t n = result.compensated.frames.size();
+  progress.Frames(CompensationProgress::Stage::Residual, 0, n - 1);
+  result.residualFields = RegisterSequence(result.compensated, residual, [&](std::size_t done, std::size_t total) {
+    progress.Frames(CompensationProgress::Stage::Residual, done, total);
   });
-  result.compensated = WarpSequence(sequence, result.fields);
-  result.meanDisplacementBefore = MeanDisplacementPerFrame(result.fields, parameters.region);
-  result.reduction.before = MeanOverFrames(result.meanDisplacementBefore, parameters.referenceFrame);
-  result.trackedBefore = PointDisplacementCurve(result.fields, result.trackPoint);
+  result.meanDisplacementAfter = MeanDisplacementPerFrame(result.residualFields, parameters.region);
+  result.reduction.after = MeanOverFrames(result.meanDisplacementAfter, parameters.referenceFrame);
+  result.reduction.reductionPercent =
+    result.reduction.before > 0.0 ? 100.0 * (1.0 - result.reduction.after / result.reduction.before) : 0.0;
+  result.trackedAfter = PointDisplacementCurve(result.residualFields, result.trackPoint);
+}
 
-  if (parameters.computeResidual)
-  {
-    CompensationParameters residual = parameters;
-    residual.warmStart = false; // the residual is small and not smooth in time: every frame starts from zero
-    report(CompensationProgress::Stage::Residual, 0, n - 1, registrationShare);
-    result.residualFields = RegisterSequence(result.compensated, residual, [&](std::size_t done, std::size_t total) {
-      report(CompensationProgress::Stage::Residual, done, total,
-             registrationShare * (1.0 + static_cast<double>(done) / static_cast<double>(total)));
-    });
-    result.meanDisplacementAfter = MeanDisplacementPerFrame(result.residualFields, parameters.region);
-    result.reduction.after = MeanOverFrames(result.meanDisplacementAfter, parameters.referenceFrame);
-    result.reduction.reductionPercent =
-      result.reduction.before > 0.0 ? 100.0 * (1.0 - result.reduction.after / result.reduction.before) : 0.0;
-    result.trackedAfter = PointDisplacementCurve(result.residualFields, result.trackPoint);
-  }
-
-  report(CompensationProgress::Stage::Analysis, 0, 1, 2.0 * registrationShare);
+/** The respiratory signal of the fields, its spectrum and rate, and the per-pixel dominant frequency. */
+void AnalyseRespiration(const ImageSequence & sequence, const CompensationParameters & parameters,
+                        CompensationResult & result)
+{
   result.respiratorySignal = RespiratorySignal(result.fields, parameters.signalMethod, parameters.region);
   std::vector<double> uniform = result.respiratorySignal;
   if (parameters.frameRate <= 0.0 && NeedsUniformResampling(sequence.timestamps, result.frameRate))
@@ -461,7 +478,44 @@ CompensationResult CompensateRespiratoryMotion(const ImageSequence & sequence, c
     }
     result.dominantFrequencyMap = DominantFrequencyMap(analysed, result.frameRate, parameters.spectrum);
   }
-  report(CompensationProgress::Stage::Analysis, 1, 1, 1.0);
+}
+
+} // namespace
+
+CompensationResult CompensateRespiratoryMotion(const ImageSequence & sequence, const CompensationParameters & settings,
+                                               const CompensationProgressCallback & callback)
+{
+  CompensationResult result;
+  CheckCompensationInput(sequence, settings, result);
+
+  // Load: one network for the registration and the residual registration.
+  CompensationParameters parameters = settings;
+  if (parameters.method == CompensationMethod::URAFT && !parameters.flowEstimator)
+  {
+    parameters.flowEstimator = LoadFlowEstimator(parameters.uraft);
+  }
+  const CompensationProgressReport progress(callback, parameters.computeResidual);
+
+  // Register every frame to the reference.
+  progress.Frames(CompensationProgress::Stage::Registration, 0, sequence.frames.size() - 1);
+  result.fields = RegisterSequence(sequence, parameters, [&](std::size_t done, std::size_t total) {
+    progress.Frames(CompensationProgress::Stage::Registration, done, total);
+  });
+
+  // Warp, and measure the motion the fields found.
+  result.compensated = WarpSequence(sequence, result.fields);
+  result.meanDisplacementBefore = MeanDisplacementPerFrame(result.fields, parameters.region);
+  result.reduction.before = MeanOverFrames(result.meanDisplacementBefore, parameters.referenceFrame);
+  result.trackedBefore = PointDisplacementCurve(result.fields, result.trackPoint);
+
+  if (parameters.computeResidual)
+  {
+    MeasureResidual(parameters, progress, result);
+  }
+
+  progress.Analysis(false);
+  AnalyseRespiration(sequence, parameters, result);
+  progress.Analysis(true);
   return result;
 }
 
