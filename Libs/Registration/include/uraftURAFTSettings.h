@@ -21,8 +21,8 @@ struct URAFTSettings
   static constexpr double AutomaticNetworkScale = 0.0;
   static constexpr int AutomaticResidualPasses = -1;
   /** The automatic half resolution is kept only where the network still sees this many pixels on the shorter side:
-   *  its correlation pyramid needs 8 cells of its 1/8 grid (a 48-pixel sequence drifted to 4 times its true motion
-   *  at half resolution). */
+   *  its 4-level correlation pyramid needs 64 (FlowEstimator pads smaller images by replication), and a 48-pixel
+   *  sequence at half resolution drifted to 4.7 times its true motion. */
   static constexpr long HalfResolutionMinimumSide = 64;
 
   /** Model file; empty: the shipped model (DefaultModelPath). */

@@ -24,6 +24,18 @@ struct ModelDiagnostics
                                        ///< themselves
 };
 
+/** The correlation measures of ModelDiagnostics for one pair of feature maps ((1, D, h, w) each, the fixed and the
+ *  moving image's) and the pair's true flow in pixels ((1, 2, 8h, 8w)), each a mean over the h x w cells; the
+ *  correlation peak is searched within `radius` cells of the unmoved position, as the network's lookup does. */
+struct CorrelationMeasures
+{
+  double peakDistance = 0.0;       ///< cells from the true match to the correlation peak
+  double zeroMotionDistance = 0.0; ///< cells from the true match to the unmoved position
+  double selfMatchFraction = 0.0;  ///< share of fixed cells whose best match among the fixed cells is themselves
+};
+CorrelationMeasures MeasureCorrelation(const torch::Tensor & fixedFeatures, const torch::Tensor & movingFeatures,
+                                       const torch::Tensor & trueFlow, int radius);
+
 /** Runs the measures of ModelDiagnostics on labelled samples (fixed, moving, trueFlow; see TrainingSample). */
 ModelDiagnostics DiagnoseModel(Model & model,
                                const std::vector<TrainingSample> & samples,

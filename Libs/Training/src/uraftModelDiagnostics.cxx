@@ -30,6 +30,32 @@ CellPositions(int64_t height, int64_t width)
 
 } // namespace
 
+CorrelationMeasures
+MeasureCorrelation(const torch::Tensor & fixedFeatures, const torch::Tensor & movingFeatures,
+                   const torch::Tensor & trueFlow, int radius)
+{
+  // Correlation of the feature maps, (fixed cells, moving cells), as the network's all-pairs volume.
+  const auto dimension = fixedFeatures.size(1);
+  const auto height = fixedFeatures.size(2);
+  const auto width = fixedFeatures.size(3);
+  const auto fixedCells = fixedFeatures.reshape({ dimension, height * width }).t();
+  const auto correlation = torch::matmul(fixedCells, movingFeatures.reshape({ dimension, height * width }));
+  const auto positions = CellPositions(height, width);
+  const auto offsets = (positions.unsqueeze(1) - positions.unsqueeze(0)).abs();
+  const auto outsideLookup = std::get<0>(offsets.max(2)) > radius;
+  const auto peaks = positions.index_select(0, correlation.masked_fill(outsideLookup, -INFINITY).argmax(1));
+  const auto trueFlowCells = F::avg_pool2d(trueFlow, F::AvgPool2dFuncOptions(8)).reshape({ 2, -1 }).t() / 8.0;
+  const auto trueMatches = positions + trueFlowCells;
+  const auto selfCorrelation = torch::matmul(fixedCells, fixedCells.t());
+  const double cells = static_cast<double>(height * width);
+
+  CorrelationMeasures measures;
+  measures.peakDistance = (peaks - trueMatches).pow(2).sum(1).sqrt().sum().item<double>() / cells;
+  measures.zeroMotionDistance = trueFlowCells.pow(2).sum(1).sqrt().sum().item<double>() / cells;
+  measures.selfMatchFraction = selfCorrelation.argmax(1).eq(torch::arange(height * width)).sum().item<double>() / cells;
+  return measures;
+}
+
 ModelDiagnostics
 DiagnoseModel(Model & model, const std::vector<TrainingSample> & samples, const std::vector<int> & iterations)
 {
@@ -65,25 +91,12 @@ DiagnoseModel(Model & model, const std::vector<TrainingSample> & samples, const 
       model.network->Refine(encoding, movingFeatures, modelIterations, sample.trueFlow, false, 0.0).flows.back();
     result.endPointErrorFromTruth += MeanEndPointError(fromTruth, sample.trueFlow);
 
-    // Correlation of the feature maps, (fixed cells, moving cells), as the network's all-pairs volume.
-    const auto dimension = encoding.features.size(1);
-    const auto height = encoding.features.size(2);
-    const auto width = encoding.features.size(3);
-    const auto fixedCells = encoding.features.reshape({ dimension, height * width }).t();
-    const auto correlation = torch::matmul(fixedCells, movingFeatures.reshape({ dimension, height * width }));
-    const auto positions = CellPositions(height, width);
-    const auto offsets = (positions.unsqueeze(1) - positions.unsqueeze(0)).abs();
-    const auto outsideLookup = std::get<0>(offsets.max(2)) > radius;
-    const auto peaks = positions.index_select(0, correlation.masked_fill(outsideLookup, -INFINITY).argmax(1));
-    const auto trueFlowCells = F::avg_pool2d(sample.trueFlow, F::AvgPool2dFuncOptions(8)).reshape({ 2, -1 }).t() / 8.0;
-    const auto trueMatches = positions + trueFlowCells;
-    result.correlationPeakDistance += (peaks - trueMatches).pow(2).sum(1).sqrt().sum().item<double>();
-    result.zeroMotionDistance += trueFlowCells.pow(2).sum(1).sqrt().sum().item<double>();
-
-    const auto selfCorrelation = torch::matmul(fixedCells, fixedCells.t());
-    result.selfMatchFraction +=
-      selfCorrelation.argmax(1).eq(torch::arange(height * width)).sum().item<double>();
-    cells += static_cast<double>(height * width);
+    const auto measures = MeasureCorrelation(encoding.features, movingFeatures, sample.trueFlow, radius);
+    const double sampleCells = static_cast<double>(encoding.features.size(2) * encoding.features.size(3));
+    result.correlationPeakDistance += measures.peakDistance * sampleCells;
+    result.zeroMotionDistance += measures.zeroMotionDistance * sampleCells;
+    result.selfMatchFraction += measures.selfMatchFraction * sampleCells;
+    cells += sampleCells;
   }
   model.network->train(training);
 

@@ -71,7 +71,7 @@ TEST(ShippedModelRegression, DiagnosticsStayAtTodaysValues)
 {
   // A guard in the default preset while RefinementFollowsTheCorrelation fails: today's 2.12 px at 12 iterations,
   // a drift of 0.97 px from a start at the true flow and 83 % of feature cells matching themselves
-  // (Docs/Results.md). Zero motion is 3.92 px on these pairs.
+  // (Docs/Results.md).
   REQUIRE_SHIPPED_DIAGNOSTICS();
   const ModelDiagnostics & d = *ShippedDiagnostics();
   ASSERT_EQ(d.endPointErrorByIterations.back().first, 12);
