@@ -1,5 +1,7 @@
 #include "uraftImageIO.h"
 #include "uraftImageSimilarity.h"
+#include "uraftModelFile.h"
+#include "uraftRAFT.h"
 #include "uraftRegistrationMetrics.h"
 #include "uraftSyntheticImages.h"
 
@@ -259,6 +261,25 @@ TEST_F(RegistrationCLI, ModelQualityNetworkFieldAlignsImagesInPhysicalSpace)
   const double identity = MeanEndPointError(zero, m_Truth, Inner());
   std::cout << "uraft through the CLI: EPE " << epe << " mm (identity " << identity << " mm)\n";
   EXPECT_LT(epe, 0.5 * identity);
+
+  // The network alone against its control, the same network untrained: the shipped one must do clearly better.
+  Model untrained = LoadModel(fs::path(URAFT_BINARY_DIR) / "share" / "URAFT" / "Models" / "uraft-small.pt");
+  torch::manual_seed(0);
+  untrained.network = RAFT(RAFTConfiguration::For(untrained.metadata.variant));
+  SaveModel(untrained, m_Folder / "untrained.pt");
+  auto networkAlone = [&](std::vector<std::string> model) {
+    std::vector<std::string> args{ "--fixedVolume", In("fixed.mha"), "--movingVolume", In("moving.mha"),
+                                   "--outputDisplacementFieldVolume", In("alone.mha"), "--fieldRefinement", "none",
+                                   "--threads", "2" };
+    args.insert(args.end(), model.begin(), model.end());
+    const Result run = Run(args);
+    EXPECT_EQ(run.exitCode, 0) << run.err;
+    return MeanEndPointError(ReadDisplacementField(m_Folder / "alone.mha"), m_Truth, Inner());
+  };
+  const double shipped = networkAlone({});
+  const double control = networkAlone({ "--model", In("untrained.pt") });
+  std::cout << "the network alone: EPE " << shipped << " mm, untrained " << control << " mm\n";
+  EXPECT_LT(1.25 * shipped, control) << "the untrained network does as well";
 }
 
 TEST_F(RegistrationCLI, ZeroMotionCalibrationIsOnUnlessSkipped)
