@@ -239,7 +239,9 @@ TEST(MotionCompensation, ModelQualityURAFTLeavesLessResidualMotionThanDemons)
   const auto demons = ResidualAgainstTruth(RegisterSequence(simulation.sequence, parameters), simulation.groundTruth);
   std::cout << "residual against truth: uraft " << uraft.first << " mm, diffeomorphic demons " << demons.first
             << " mm (true motion " << uraft.second << " mm)" << std::endl;
-  EXPECT_LT(uraft.first, demons.first);
+  EXPECT_LT(uraft.first, 0.08); // today's 0.068 mm (demons 0.105 mm); its control, the pipeline over an untrained
+                                // network, is URAFTNetworkAcceptance.CompensationOwesItsAccuracyToTheNetwork
+  EXPECT_LT(uraft.first, 0.8 * demons.first);
 }
 
 TEST(MotionCompensation, FramesRegisteredInParallelRunsMatchOneAtATime)

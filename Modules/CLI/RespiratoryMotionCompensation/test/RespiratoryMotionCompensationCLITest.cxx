@@ -422,7 +422,8 @@ TEST_F(RespiratoryMotionCompensationCLI, ModelQualityURAFTEndToEnd)
   {
     GTEST_SKIP() << "no U-RAFT model: " << missing;
   }
-  // 30 s: enough breaths for the rate to be measured within half a breath per minute.
+  // 30 s: enough breaths for the rate to be measured within half a breath per minute. Against the truth; the
+  // pipeline over an untrained network is the control of URAFTNetworkAcceptance.CompensationOwesItsAccuracyToTheNetwork.
   const RespiratorySimulation simulation = Simulate(240);
   std::vector<std::string> args = { "--inputSequence", Path("input.igs.mha") }; // uraft is the default method
   const auto outputs = AllOutputs();

@@ -260,7 +260,8 @@ TEST_F(RegistrationCLI, ModelQualityNetworkFieldAlignsImagesInPhysicalSpace)
   const double epe = MeanEndPointError(field, m_Truth, Inner());
   const double identity = MeanEndPointError(zero, m_Truth, Inner());
   std::cout << "uraft through the CLI: EPE " << epe << " mm (identity " << identity << " mm)\n";
-  EXPECT_LT(epe, 0.5 * identity);
+  EXPECT_LT(epe, 0.045); // today's 0.037 mm; over an untrained network the refinement does as well, which
+                         // URAFTNetworkAcceptance states as a failing target
 
   // The network alone against its control, the same network untrained: the shipped one must do clearly better.
   Model untrained = LoadModel(fs::path(URAFT_BINARY_DIR) / "share" / "URAFT" / "Models" / "uraft-small.pt");
@@ -279,6 +280,7 @@ TEST_F(RegistrationCLI, ModelQualityNetworkFieldAlignsImagesInPhysicalSpace)
   const double shipped = networkAlone({});
   const double control = networkAlone({ "--model", In("untrained.pt") });
   std::cout << "the network alone: EPE " << shipped << " mm, untrained " << control << " mm\n";
+  EXPECT_LT(shipped, 0.055); // today's 0.046 mm (untrained 0.67 mm)
   EXPECT_LT(1.25 * shipped, control) << "the untrained network does as well";
 }
 
