@@ -3,13 +3,10 @@
 #include "uraftAtomicOutput.h"
 #include "uraftText.h"
 
-#include <algorithm>
-#include <cctype>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
 #include <optional>
-#include <sstream>
 
 namespace uraft::cli
 {
@@ -89,12 +86,6 @@ std::vector<std::string> PathsOf(const Arguments & arguments, const ParameterDes
                             : std::vector{ arguments.GetString(parameter.name) };
 }
 
-std::string Lowercase(std::string text)
-{
-  std::transform(text.begin(), text.end(), text.begin(), [](unsigned char c) { return std::tolower(c); });
-  return text;
-}
-
 // The description's fileExtensions (".mha,.nrrd") name the formats the module writes.
 void CheckExtension(const ParameterDescription & parameter, const std::filesystem::path & path)
 {
@@ -102,11 +93,10 @@ void CheckExtension(const ParameterDescription & parameter, const std::filesyste
   {
     return;
   }
-  const std::string name = Lowercase(path.filename().string());
-  std::istringstream extensions(parameter.fileExtensions);
-  for (std::string extension; std::getline(extensions, extension, ',');)
+  const std::string name = ToLower(path.filename().string());
+  for (const std::string & piece : Split(parameter.fileExtensions, ','))
   {
-    extension = Lowercase(Trim(extension));
+    const std::string extension = ToLower(piece);
     if (!extension.empty() && name.size() > extension.size() &&
         name.compare(name.size() - extension.size(), extension.size(), extension) == 0)
     {

@@ -1,10 +1,12 @@
 #include "uraftFeatureMatchingLoss.h"
+#include "uraftFeatureMapTestUtilities.h"
 
 #include <gtest/gtest.h>
 
 #include <cmath>
 
 using namespace uraft;
+using uraft::test::UniformFlow;
 
 namespace
 {
@@ -15,15 +17,6 @@ DistinctFeatures(int64_t height, int64_t width)
 {
   torch::manual_seed(11);
   return 6.0 * torch::randn({ 2, 64, height, width });
-}
-
-torch::Tensor
-UniformFlow(const torch::Tensor & features, double x, double y)
-{
-  auto flow = torch::zeros({ features.size(0), 2, 8 * features.size(2), 8 * features.size(3) });
-  flow.select(1, 0).fill_(x);
-  flow.select(1, 1).fill_(y);
-  return flow;
 }
 
 } // namespace

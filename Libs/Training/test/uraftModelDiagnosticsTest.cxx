@@ -1,3 +1,4 @@
+#include "uraftFeatureMapTestUtilities.h"
 #include "uraftModelDiagnostics.h"
 #include "uraftSpatialTransformer.h"
 
@@ -6,6 +7,7 @@
 #include <cmath>
 
 using namespace uraft;
+using uraft::test::UniformFlow;
 
 namespace
 {
@@ -65,29 +67,20 @@ OneHotFeatures(int64_t height, int64_t width, int64_t share = 1)
   }
   return features.reshape({ 1, cells, height, width });
 }
-
-torch::Tensor
-UniformFlow(int64_t height, int64_t width, double x, double y)
-{
-  auto flow = torch::zeros({ 1, 2, 8 * height, 8 * width });
-  flow.select(1, 0).fill_(x);
-  flow.select(1, 1).fill_(y);
-  return flow;
-}
 } // namespace
 
 TEST(ModelDiagnostics, CorrelationMeasuresOfKnownFeatures)
 {
   // Distinct features: every cell matches itself, and its correlation peaks where it is.
   const auto distinct = OneHotFeatures(4, 6);
-  auto m = MeasureCorrelation(distinct, distinct, UniformFlow(4, 6, 0, 0), 2);
+  auto m = MeasureCorrelation(distinct, distinct, UniformFlow(distinct, 0, 0), 2);
   EXPECT_DOUBLE_EQ(m.selfMatchFraction, 1.0);
   EXPECT_DOUBLE_EQ(m.peakDistance, 0.0);
   EXPECT_DOUBLE_EQ(m.zeroMotionDistance, 0.0);
 
   // The same features for a true flow of one cell (8 pixels) to the right and one down: the peak stays at the
   // unmoved cell, sqrt(2) cells from every true match.
-  m = MeasureCorrelation(distinct, distinct, UniformFlow(4, 6, 8, 8), 2);
+  m = MeasureCorrelation(distinct, distinct, UniformFlow(distinct, 8, 8), 2);
   EXPECT_NEAR(m.peakDistance, std::sqrt(2.0), 1e-6);
   EXPECT_NEAR(m.zeroMotionDistance, std::sqrt(2.0), 1e-6);
 
@@ -95,14 +88,14 @@ TEST(ModelDiagnostics, CorrelationMeasuresOfKnownFeatures)
   // peak is the true match. Column 5's match leaves the map; among its equal (zero) correlations in reach the peak
   // is the first cell, (3, max(0, y - 2)), 3, sqrt(10), sqrt(13) and sqrt(13) cells from (6, y) in rows 0 to 3.
   const auto shifted = torch::roll(distinct, { 1 }, { 3 });
-  m = MeasureCorrelation(distinct, shifted, UniformFlow(4, 6, 8, 0), 2);
+  m = MeasureCorrelation(distinct, shifted, UniformFlow(distinct, 8, 0), 2);
   EXPECT_NEAR(m.peakDistance, (3.0 + std::sqrt(10.0) + 2.0 * std::sqrt(13.0)) / 24.0, 1e-6);
   EXPECT_NEAR(m.zeroMotionDistance, 1.0, 1e-6);
 
   // Pairs of cells with equal features: the first of each pair is its own best match, the second is not.
-  m = MeasureCorrelation(OneHotFeatures(4, 6, 2), OneHotFeatures(4, 6, 2), UniformFlow(4, 6, 0, 0), 2);
+  m = MeasureCorrelation(OneHotFeatures(4, 6, 2), OneHotFeatures(4, 6, 2), UniformFlow(distinct, 0, 0), 2);
   EXPECT_DOUBLE_EQ(m.selfMatchFraction, 0.5);
   // All cells equal: only the first matches itself.
-  m = MeasureCorrelation(OneHotFeatures(4, 6, 24), OneHotFeatures(4, 6, 24), UniformFlow(4, 6, 0, 0), 2);
+  m = MeasureCorrelation(OneHotFeatures(4, 6, 24), OneHotFeatures(4, 6, 24), UniformFlow(distinct, 0, 0), 2);
   EXPECT_DOUBLE_EQ(m.selfMatchFraction, 1.0 / 24.0);
 }
