@@ -1,6 +1,7 @@
 add_subdirectory(Common)
 add_subdirectory(CommandLine)
 add_subdirectory(Metrics)
+add_subdirectory(Plotting)
 add_subdirectory(Simulation)
 add_subdirectory(Registration)
 add_subdirectory(Network)

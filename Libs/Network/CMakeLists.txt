@@ -12,7 +12,8 @@ add_library(URAFTNetwork STATIC
   src/uraftSpatialTransformer.cxx
   src/uraftModelFile.cxx
   src/uraftInferencePrecision.cxx
-  src/uraftFlowEstimator.cxx)
+  src/uraftFlowEstimator.cxx
+  src/uraftNetworkGrid.cxx)
 target_include_directories(URAFTNetwork PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
 target_include_directories(URAFTNetwork SYSTEM PUBLIC ${TORCH_INCLUDE_DIRS})
 target_link_libraries(URAFTNetwork PUBLIC ${TORCH_LIBRARIES})
@@ -26,6 +27,7 @@ if(BUILD_TESTING)
       test/uraftModelFileTest.cxx
       test/uraftFlowEstimatorTest.cxx
       test/uraftImagePreprocessingTest.cxx
+      test/uraftNetworkGridTest.cxx
       test/uraftOnDemandCorrelationTest.cxx
     LIBRARIES URAFTNetwork)
 endif()

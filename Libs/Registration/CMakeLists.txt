@@ -4,12 +4,16 @@
 # URAFTRegistration (the executable).
 add_library(URAFTRegistrationLib STATIC
   src/uraftDemonsRegistration.cxx
+  src/uraftDemonsRegistrationMethod.cxx
   src/uraftDenseInverseSearchRefinement.cxx
+  src/uraftElastixRegistrationMethod.cxx
   src/uraftFieldRefinement.cxx
+  src/uraftOpenCVRegistrationMethods.cxx
   src/uraftRefinementImages.cxx
+  src/uraftRegistrationMethods.cxx
   src/uraftTensorImageBridge.cxx
-  src/uraftURAFTSettings.cxx
-  src/uraftVariationalRefinement.cxx)
+  src/uraftURAFTRegistrationMethod.cxx
+  src/uraftURAFTSettings.cxx)
 target_include_directories(URAFTRegistrationLib PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
 target_link_libraries(URAFTRegistrationLib PUBLIC URAFTCommon URAFTNetwork ${ITK_LIBRARIES}
@@ -21,6 +25,7 @@ if(BUILD_TESTING)
     test/uraftDemonsRegistrationTest.cxx
     test/itkURAFTImageRegistrationFilterTest.cxx
     test/uraftFieldRefinementTest.cxx
+    test/uraftRegistrationMethodsTest.cxx
     test/uraftURAFTSettingsTest.cxx)
   uraft_add_gtest(URAFTRegistrationTests
     SOURCES ${URAFTRegistrationTests_SOURCES}

@@ -4,7 +4,7 @@
 find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc imgcodecs video)
 
 set(URAFTBenchmark_LIBRARIES
-  URAFTModuleSettings URAFTRegistrationLib URAFTSimulation URAFTMetrics URAFTCommon URAFTNetwork
+  URAFTModuleSettings URAFTRegistrationLib URAFTSimulation URAFTMetrics URAFTCommon URAFTNetwork URAFTPlotting
   opencv_core opencv_imgproc opencv_imgcodecs opencv_video)
 if(TARGET URAFTCompensation)
   list(APPEND URAFTBenchmark_LIBRARIES URAFTCompensation)

@@ -174,7 +174,7 @@ SetMethodThreads(int threads)
 Result
 Evaluate(const std::string & key, const MethodSettings & settings, const Dataset & dataset, bool warmStart)
 {
-  SetMethodThreads(settings.uraft.threads);
+  SetMethodThreads(settings.registration.uraft.threads);
   auto method = CreateMethod(key, settings);
   Result result;
   result.method = key;
@@ -184,9 +184,7 @@ Evaluate(const std::string & key, const MethodSettings & settings, const Dataset
 
   PeakMemory memory;
   // Untimed warm-up: lazy initialisation of the libraries (thread pools, kernels) is not a per-frame cost.
-  method->Start(dataset);
-  method->Register(dataset.pairs.front(), nullptr);
-  method->Start(dataset);
+  method->Register(dataset.pairs.front().fixed, dataset.pairs.front().moving, nullptr);
 
   double epeMm = 0.0, epePixels = 0.0, residual = 0.0, motion = 0.0, folding = 0.0, seconds = 0.0;
   std::vector<double> signal{ 0.0 }; // frame 0 does not move
@@ -196,7 +194,7 @@ Evaluate(const std::string & key, const MethodSettings & settings, const Dataset
     const DisplacementFieldType * initial = warmStart && dataset.sequence && method->WarmStarts() ? previous.GetPointer()
                                                                                                   : nullptr;
     const auto start = Clock::now();
-    DisplacementFieldType::Pointer field = method->Register(pair, initial);
+    DisplacementFieldType::Pointer field = method->Register(pair.fixed, pair.moving, initial);
     seconds += Seconds(start);
     epeMm += MeanEndPointError(field, pair.truth, region);
     epePixels += MeanEndPointErrorPixels(field, pair.truth, region);
@@ -239,7 +237,7 @@ MemoryPoint
 MeasureForwardPass(int size, CorrelationMode mode, const std::filesystem::path & modelPath,
                    const MethodSettings & settings)
 {
-  SetMethodThreads(settings.uraft.threads);
+  SetMethodThreads(settings.registration.uraft.threads);
   Model model;
   if (!modelPath.empty())
   {
@@ -251,11 +249,11 @@ MeasureForwardPass(int size, CorrelationMode mode, const std::filesystem::path &
     model.network = RAFT(RAFTConfiguration::For(RAFTVariant::Small));
     model.metadata.iterations = 12;
   }
-  FlowEstimator estimator(model, ParseDevice(settings.uraft.device));
-  estimator.SetPrecision(settings.uraft.precision);
+  FlowEstimator estimator(model, ParseDevice(settings.registration.uraft.device));
+  estimator.SetPrecision(settings.registration.uraft.precision);
   estimator.SetMemoryBudget(1e12);
   estimator.SetCorrelationMode(mode);
-  estimator.SetIterations(static_cast<int>(settings.uraft.iterations));
+  estimator.SetIterations(static_cast<int>(settings.registration.uraft.iterations));
   torch::manual_seed(1);
   const auto fixed = torch::rand({ size, size }) * 255.0;
   const auto moving = torch::roll(fixed, { 3, -2 }, { 0, 1 });
@@ -307,12 +305,12 @@ RunBenchmark(cli::Arguments & a)
   const bool warmStart = a.GetBool("warmStart");
 
   MethodSettings settings;
-  settings.uraft = cli::ReadURAFTSettings(a); // the device is checked where the networks load, in the forked runs
-  settings.uraft.threads = threads;
+  settings.registration.uraft = cli::ReadURAFTSettings(a); // the device is checked where the networks load, in the forked runs
+  settings.registration.uraft.threads = threads;
   settings.fullModel = a.HasValue("fullModel") ? std::filesystem::path(a.GetString("fullModel"))
                                                 : ShippedModelPath(ShippedFullModelFileName);
-  settings.scratchDirectory = output;
-  const URAFTSettings resolved = settings.uraft.Resolve();
+  settings.registration.scratchDirectory = output;
+  const URAFTSettings resolved = settings.registration.uraft.Resolve();
 
   // Methods, in the report's order.
   auto requested = a.GetStringVector("methods");
@@ -353,17 +351,17 @@ RunBenchmark(cli::Arguments & a)
   context.settings.push_back("threads: " + std::to_string(threads) + " (ITK, LibTorch, OpenCV), each run in " +
                              (isolate ? "its own child process" : "this process"));
   context.settings.push_back(std::string("warm start in sequences: ") + (warmStart ? "on" : "off"));
-  context.settings.push_back("U-RAFT device: " + settings.uraft.device);
-  context.settings.push_back("U-RAFT refinement of the network's fields: " + Describe(settings.uraft.fieldRefinement));
-  const bool automaticScale = settings.uraft.networkScale == URAFTSettings::AutomaticNetworkScale;
+  context.settings.push_back("U-RAFT device: " + settings.registration.uraft.device);
+  context.settings.push_back("U-RAFT refinement of the network's fields: " + Describe(settings.registration.uraft.fieldRefinement));
+  const bool automaticScale = settings.registration.uraft.networkScale == URAFTSettings::AutomaticNetworkScale;
   context.settings.push_back("U-RAFT networks run at " + Fixed(resolved.networkScale, 2) +
                              " of the frames' resolution" + (automaticScale ? " (the default)" : ""));
-  const bool automaticPasses = settings.uraft.residualPasses == URAFTSettings::AutomaticResidualPasses;
+  const bool automaticPasses = settings.registration.uraft.residualPasses == URAFTSettings::AutomaticResidualPasses;
   context.settings.push_back("U-RAFT residual passes: " + std::to_string(resolved.residualPasses) +
                              (resolved.residualPasses > 0 ? " at twice the frames' resolution" : "") +
                              (automaticPasses ? " (the default)" : ""));
   context.settings.push_back("U-RAFT precision: " + a.GetString("precision") +
-                             (settings.uraft.precision == InferencePrecision::Auto
+                             (settings.registration.uraft.precision == InferencePrecision::Auto
                                 ? std::string(CPUHasNativeBFloat16() ? " (bfloat16: " : " (float32: no ") +
                                     "native bfloat16 on this CPU)"
                                 : std::string()));
@@ -500,7 +498,7 @@ RunBenchmark(cli::Arguments & a)
     const auto modelPath = SmallModelPath(settings);
     context.memoryCurveModel =
       modelPath.empty() ? "Untrained U-RAFT small network (no model file found; memory does not depend on the "
-                          "weights), " + std::to_string(settings.uraft.iterations > 0 ? settings.uraft.iterations : 12) +
+                          "weights), " + std::to_string(settings.registration.uraft.iterations > 0 ? settings.registration.uraft.iterations : 12) +
                             " iterations, one frame pair, " + std::to_string(threads) + " threads."
                         : "Model " + modelPath.string() + ", one frame pair, " + std::to_string(threads) +
                             " threads; peak = VmHWM above the resident size before the pass.";

@@ -89,11 +89,10 @@
     <string-enumeration>
       <name>fieldRefinement</name>
       <label>Field refinement</label>
-      <description><![CDATA[How U-RAFT's fields are refined at full resolution, as the filter and the pipeline do: dis (the default, dense inverse search started from the network's field), variational or none (the network alone).]]></description>
+      <description><![CDATA[How U-RAFT's fields are refined at full resolution, as the filter and the pipeline do: dis (the default, dense inverse search started from the network's field) or none (the network alone).]]></description>
       <longflag>fieldRefinement</longflag>
       <default>dis</default>
       <element>dis</element>
-      <element>variational</element>
       <element>none</element>
     </string-enumeration>
     <string-enumeration>

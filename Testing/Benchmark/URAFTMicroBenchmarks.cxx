@@ -233,9 +233,7 @@ WholeFrameCold(benchmark::State & state)
 }
 
 /** uraft::RefineFlow (as the filter calls it) on a range(0)-pixel square pair shifted by (2, 1) pixels, from zero
- *  motion: range(1) is the uraft::FieldRefinement; for dense inverse search range(2) is the preset and range(3) the
- *  finest scale (-1: the preset's), for the variational refinement range(2) is the number of pyramid levels
- *  (range(3) unused). */
+ *  motion, by dense inverse search of preset range(1) down to finest scale range(2) (-1: the preset's). */
 void
 Refinement(benchmark::State & state)
 {
@@ -250,16 +248,8 @@ Refinement(benchmark::State & state)
   const auto moving = TensorToImage(torch::roll(texture, { 1, 2 }, { 0, 1 }), grid);
   const auto start = torch::zeros({ 2, size, size });
   FieldRefinementParameters parameters;
-  parameters.method = static_cast<FieldRefinement>(state.range(1));
-  if (parameters.method == FieldRefinement::DenseInverseSearch)
-  {
-    parameters.denseInverseSearch.preset = static_cast<int>(state.range(2));
-    parameters.denseInverseSearch.finestScale = static_cast<int>(state.range(3));
-  }
-  else
-  {
-    parameters.variational.pyramidLevels = static_cast<int>(state.range(2));
-  }
+  parameters.denseInverseSearch.preset = static_cast<int>(state.range(1));
+  parameters.denseInverseSearch.finestScale = static_cast<int>(state.range(2));
   for (auto _ : state)
   {
     benchmark::DoNotOptimize(RefineFlow(fixed, moving, start, parameters));
@@ -293,8 +283,8 @@ Sequence(benchmark::State & state)
   model.network = RAFT(SmallConfiguration());
   model.metadata.iterations = 12;
   CompensationParameters parameters;
-  parameters.flowEstimator = std::make_shared<FlowEstimator>(model);
-  parameters.uraft.threads = Threads;
+  parameters.registration.flowEstimator = std::make_shared<FlowEstimator>(model);
+  parameters.registration.uraft.threads = Threads;
   parameters.parallelFrames = static_cast<unsigned>(state.range(1));
   for (auto _ : state)
   {
@@ -360,18 +350,14 @@ BENCHMARK(WholeFrameWithResidualPasses)
   ->Unit(benchmark::kMillisecond)
   ->UseRealTime();
 BENCHMARK(WholeFrameCold)->Arg(256)->Unit(benchmark::kMillisecond)->UseRealTime();
-constexpr auto DenseInverseSearch = static_cast<int64_t>(FieldRefinement::DenseInverseSearch);
-constexpr auto Variational = static_cast<int64_t>(FieldRefinement::Variational);
 constexpr int64_t Ultrafast = cv::DISOpticalFlow::PRESET_ULTRAFAST;
 constexpr int64_t Fast = cv::DISOpticalFlow::PRESET_FAST;
 constexpr int64_t Medium = cv::DISOpticalFlow::PRESET_MEDIUM;
 BENCHMARK(Refinement)
-  ->Args({ 256, DenseInverseSearch, Medium, -1 })
-  ->Args({ 256, DenseInverseSearch, Medium, 0 })
-  ->Args({ 256, DenseInverseSearch, Fast, -1 })
-  ->Args({ 256, DenseInverseSearch, Ultrafast, -1 })
-  ->Args({ 256, Variational, 1, 0 })
-  ->Args({ 256, Variational, 3, 0 })
+  ->Args({ 256, Medium, -1 })
+  ->Args({ 256, Medium, 0 })
+  ->Args({ 256, Fast, -1 })
+  ->Args({ 256, Ultrafast, -1 })
   ->Unit(benchmark::kMillisecond)
   ->UseRealTime();
 

@@ -1,8 +1,7 @@
 #ifndef uraftBenchmarkMethods_h
 #define uraftBenchmarkMethods_h
 
-#include "uraftBenchmarkData.h"
-#include "uraftURAFTSettings.h"
+#include "uraftRegistrationMethods.h"
 
 #include <filesystem>
 #include <memory>
@@ -12,7 +11,8 @@
 namespace uraft::benchmark
 {
 
-/** A method the benchmark knows: its command-line key and the name the report gives it. */
+/** A method the benchmark compares: its --methods key and the name the report gives it. The registry's methods
+ *  (RegistrationMethods), with U-RAFT as two networks, uraftSmall and uraftFull. */
 struct MethodName
 {
   std::string key;
@@ -26,38 +26,22 @@ std::string MethodLabel(const std::string & key);
 
 struct MethodSettings
 {
-  /** Of both U-RAFT networks, as the pipeline's; its modelFileName is uraftSmall's (empty: the shipped model), its
-   *  threads every method's. */
-  URAFTSettings uraft;
+  /** Of every method, as the modules'; its uraft.modelFileName is uraftSmall's (empty: the shipped model). */
+  RegistrationMethodSettings registration;
   std::filesystem::path fullModel; ///< empty: uraftFull is not available
-  std::filesystem::path scratchDirectory; ///< for elastix's files
 };
 
 /** Why a method cannot run here ("" when it can): a missing model file or executable. Touches neither LibTorch
  *  nor OpenCV, so that child processes forked afterwards start clean. */
 std::string Unavailability(const std::string & key, const MethodSettings & settings);
 
-/** The model file uraftSmall uses (settings.uraft.modelFileName or the shipped one); empty when there is none. */
+/** The model file uraftSmall uses (settings.registration.uraft.modelFileName or the shipped one); empty when there
+ *  is none. */
 std::filesystem::path SmallModelPath(const MethodSettings & settings);
 
-/** One registration method. Register returns the field on the fixed grid, in mm, fixed(x) ~ moving(x + u(x)). */
-class Method
-{
-public:
-  virtual ~Method() = default;
-  /** Called before the pairs of a data set. */
-  virtual void Start(const Dataset &) {}
-  /** `initial` (may be null) is the previous frame's field, for methods that can start from one. */
-  virtual DisplacementFieldType::Pointer Register(const RegistrationPair & pair, const DisplacementFieldType * initial) = 0;
-  /** Whether Register uses `initial`. */
-  virtual bool WarmStarts() const { return false; }
-};
-
-/** Creates (and loads the model of) an available method. Throws std::runtime_error otherwise. */
-std::unique_ptr<Method> CreateMethod(const std::string & key, const MethodSettings & settings);
-
-/** The full path of an executable found on PATH; empty when none. */
-std::filesystem::path FindExecutable(const std::string & name);
+/** Creates (and loads the model of) an available method from the registry (CreateRegistrationMethod). Throws
+ *  std::runtime_error otherwise, and for a U-RAFT model of the other network. */
+std::unique_ptr<RegistrationMethod> CreateMethod(const std::string & key, const MethodSettings & settings);
 
 } // namespace uraft::benchmark
 

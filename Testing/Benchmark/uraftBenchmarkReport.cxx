@@ -1,9 +1,8 @@
 #include "uraftBenchmarkReport.h"
 
 #include "uraftBenchmarkMethods.h"
+#include "uraftChart.h"
 
-#include <opencv2/core.hpp>
-#include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
 #include <algorithm>
@@ -411,12 +410,7 @@ WriteAccuracyTimePlot(const std::vector<Result> & summaries, const std::filesyst
       points.push_back(&r);
     }
   }
-  const int width = 900, height = 620;
-  const int left = 90, right = 260, top = 60, bottom = 80;
-  cv::Mat image(height, width, CV_8UC3, cv::Scalar(255, 255, 255));
-  const cv::Rect plot(left, top, width - left - right, height - top - bottom);
-
-  // Axes: time on a log scale spanning whole decades, EPE from 0 to a rounded maximum.
+  // Time on a log scale spanning whole decades, with a sixth of a decade of margin that keeps the marks off the frame.
   double tMin = 1.0, tMax = 1000.0, eMax = 1.0;
   if (!points.empty())
   {
@@ -430,98 +424,30 @@ WriteAccuracyTimePlot(const std::vector<Result> & summaries, const std::filesyst
       eMax = std::max(eMax, p->endPointErrorPixels);
     }
   }
-  // A margin of a sixth of a decade keeps the markers off the frame.
-  double decadeLow = std::floor(std::log10(tMin) - 0.17), decadeHigh = std::ceil(std::log10(tMax) + 0.17);
-  if (decadeHigh <= decadeLow)
-  {
-    decadeHigh = decadeLow + 1.0;
-  }
-  const double step = eMax <= 0.5 ? 0.1 : eMax <= 1.0 ? 0.2 : eMax <= 2.5 ? 0.5 : eMax <= 5.0 ? 1.0 : eMax <= 10 ? 2.0 : 5.0;
-  eMax = std::max(step, std::ceil(eMax * 1.1 / step) * step);
-  auto toX = [&](double t) {
-    return plot.x + static_cast<int>((std::log10(t) - decadeLow) / (decadeHigh - decadeLow) * plot.width);
-  };
-  auto toY = [&](double e) { return plot.y + plot.height - static_cast<int>(e / eMax * plot.height); };
-
-  const cv::Scalar black(0, 0, 0), grey(215, 215, 215);
-  const auto font = cv::FONT_HERSHEY_SIMPLEX;
-  for (double decade = decadeLow; decade <= decadeHigh + 1e-9; decade += 1.0)
-  {
-    for (int k = 1; k < 10 && decade + std::log10(k) <= decadeHigh + 1e-9; ++k)
-    {
-      const int x = toX(std::pow(10.0, decade) * k);
-      cv::line(image, { x, plot.y }, { x, plot.y + plot.height }, k == 1 ? grey : cv::Scalar(240, 240, 240), 1);
-    }
-    const int x = toX(std::pow(10.0, decade));
-    std::ostringstream label;
-    label << std::pow(10.0, decade);
-    cv::line(image, { x, plot.y + plot.height }, { x, plot.y + plot.height + 6 }, black, 1);
-    int baseline = 0;
-    const auto size = cv::getTextSize(label.str(), font, 0.5, 1, &baseline);
-    cv::putText(image, label.str(), { x - size.width / 2, plot.y + plot.height + 24 }, font, 0.5, black, 1, cv::LINE_AA);
-  }
-  for (double e = 0.0; e <= eMax + 1e-9; e += step)
-  {
-    const int y = toY(e);
-    cv::line(image, { plot.x, y }, { plot.x + plot.width, y }, grey, 1);
-    cv::line(image, { plot.x - 6, y }, { plot.x, y }, black, 1);
-    std::ostringstream label;
-    label << std::setprecision(3) << e;
-    int baseline = 0;
-    const auto size = cv::getTextSize(label.str(), font, 0.5, 1, &baseline);
-    cv::putText(image, label.str(), { plot.x - 10 - size.width, y + 5 }, font, 0.5, black, 1, cv::LINE_AA);
-  }
-  cv::rectangle(image, plot, black, 1);
-  cv::putText(image, "Accuracy versus time per frame", { left, 35 }, font, 0.75, black, 2, cv::LINE_AA);
-  cv::putText(image, "time per frame (ms, log scale)", { plot.x + plot.width / 2 - 130, height - 25 }, font, 0.6,
-              black, 1, cv::LINE_AA);
-  // Vertical y-axis label: drawn on its own canvas and rotated.
-  {
-    const std::string label = "mean end-point error (px)";
-    int baseline = 0;
-    const auto size = cv::getTextSize(label, font, 0.6, 1, &baseline);
-    cv::Mat text(size.height + baseline + 4, size.width + 4, CV_8UC3, cv::Scalar(255, 255, 255));
-    cv::putText(text, label, { 2, size.height + 2 }, font, 0.6, black, 1, cv::LINE_AA);
-    cv::Mat rotated;
-    cv::rotate(text, rotated, cv::ROTATE_90_COUNTERCLOCKWISE);
-    const int y = std::max(0, plot.y + plot.height / 2 - rotated.rows / 2);
-    if (y + rotated.rows <= image.rows)
-    {
-      rotated.copyTo(image(cv::Rect(12, y, rotated.cols, rotated.rows)));
-    }
-  }
-
-  const std::vector<cv::Scalar> colours{ { 40, 40, 220 },  { 20, 120, 230 }, { 60, 160, 60 },  { 30, 110, 30 },
-                                         { 140, 200, 90 }, { 200, 90, 30 },  { 160, 40, 160 }, { 100, 100, 100 } };
-  const std::vector<int> markers{ cv::MARKER_DIAMOND, cv::MARKER_DIAMOND, cv::MARKER_SQUARE,   cv::MARKER_SQUARE,
-                                  cv::MARKER_SQUARE,  cv::MARKER_TRIANGLE_UP, cv::MARKER_TRIANGLE_DOWN, cv::MARKER_STAR };
-  int legend = top + 10;
+  const double decadeLow = std::floor(std::log10(tMin) - 0.17);
+  const double decadeHigh = std::max(decadeLow + 1.0, std::ceil(std::log10(tMax) + 0.17));
+  using namespace plot;
+  Chart chart("Accuracy versus time per frame",
+              { "time per frame (ms, log scale)", std::pow(10.0, decadeLow), std::pow(10.0, decadeHigh), true },
+              { "mean end-point error (px)", 0.0, 1.1 * eMax }, { { 900, 620 }, 260 });
+  const std::vector<cv::Scalar> colours{ Red, Orange, Green, { 30, 110, 30 }, { 140, 200, 90 }, Blue, Purple, Gray };
+  const std::vector<int> markers{ cv::MARKER_DIAMOND, cv::MARKER_DIAMOND,     cv::MARKER_SQUARE,
+                                  cv::MARKER_SQUARE,  cv::MARKER_SQUARE,      cv::MARKER_TRIANGLE_UP,
+                                  cv::MARKER_TRIANGLE_DOWN, cv::MARKER_STAR };
   for (const auto * p : points)
   {
-    size_t index = 0;
     const auto & known = KnownMethods();
-    while (index < known.size() && known[index].key != p->method)
-    {
-      ++index;
-    }
-    const auto colour = colours[index % colours.size()];
-    const auto marker = markers[index % markers.size()];
-    const cv::Point centre(toX(p->millisecondsPerFrame), toY(p->endPointErrorPixels));
-    cv::drawMarker(image, centre, colour, marker, 16, 3, cv::LINE_AA);
-    cv::drawMarker(image, { plot.x + plot.width + 25, legend }, colour, marker, 14, 3, cv::LINE_AA);
-    cv::putText(image, MethodLabel(p->method), { plot.x + plot.width + 42, legend + 5 }, font, 0.48, black, 1,
-                cv::LINE_AA);
-    legend += 26;
+    const auto index = static_cast<std::size_t>(
+      std::find_if(known.begin(), known.end(), [&](const MethodName & m) { return m.key == p->method; }) -
+      known.begin());
+    chart.Points({ p->millisecondsPerFrame }, { p->endPointErrorPixels }, colours[index % colours.size()],
+                 MethodLabel(p->method), markers[index % markers.size()]);
   }
   if (points.empty())
   {
-    cv::putText(image, "no method measured", { plot.x + 40, plot.y + plot.height / 2 }, font, 0.7, black, 1,
-                cv::LINE_AA);
+    chart.Message("no method measured");
   }
-  if (!cv::imwrite(path.string(), image))
-  {
-    throw std::runtime_error("cannot write " + path.string());
-  }
+  WritePNG(chart.Finish(), path);
 }
 
 } // namespace uraft::benchmark

@@ -1,67 +1,44 @@
 #ifndef uraftMotionCompensation_h
 #define uraftMotionCompensation_h
 
-#include "uraftDemonsRegistration.h"
 #include "uraftFrameWarp.h"
 #include "uraftImageTypes.h"
 #include "uraftMetricRegion.h"
+#include "uraftRegistrationMethods.h"
 #include "uraftRespiratorySpectrum.h"
-#include "uraftURAFTSettings.h"
 
 #include <cstddef>
 #include <functional>
 #include <memory>
 #include <optional>
 #include <string>
-#include <string_view>
 #include <vector>
 
 namespace uraft
 {
 
-class FlowEstimator;
-
-/** Registration methods of the motion compensation. */
-enum class CompensationMethod
-{
-  URAFT,              ///< itk::URAFTImageRegistrationFilter (the U-RAFT network)
-  Demons,             ///< Thirion's demons (RegisterWithDemons)
-  SymmetricDemons,    ///< demons with symmetric forces
-  DiffeomorphicDemons ///< diffeomorphic demons
-};
-
-/** "uraft", "demons", "symmetricDemons", "diffeomorphicDemons". */
-std::string ToString(CompensationMethod method);
-/** Inverse of ToString; throws std::invalid_argument naming the accepted values. */
-CompensationMethod CompensationMethodFromString(std::string_view name);
-
 /** Settings of the respiratory motion compensation of a 2D+t sequence. */
 struct CompensationParameters
 {
-  CompensationMethod method = CompensationMethod::URAFT;
+  /** The registration method, a key of RegistrationMethods(): created once (CreateRegistrationMethod) for the
+   *  registration and the residual registration. */
+  std::string method = "uraft";
+  /** The methods' settings. Their uraft.threads are also the threads the frames are registered on; U-RAFT frames
+   *  started from a neighbour's field run its warmStartIterations. */
+  RegistrationMethodSettings registration;
   /** Index of the frame every other frame is registered to. */
   std::size_t referenceFrame = 0;
 
-  /** uraft: every setting of the network's registration of a frame (itk::URAFTImageRegistrationFilter::SetSettings);
-   *  its threads are also the threads the frames are registered on. Frames started from a neighbour's field run
-   *  its warmStartIterations. */
-  URAFTSettings uraft;
-  /** uraft: a loaded network, shared by every frame's filter (loaded once from uraft.modelFileName when null). */
-  std::shared_ptr<FlowEstimator> flowEstimator;
-  /** Frames registered at once, each on uraft.threads / parallelFrames of LibTorch's threads (at least one). The
-   *  frames, in the order below, are split into this many consecutive runs, one per thread; the first frame of each
-   *  run starts from zero. 0 (the default): for U-RAFT on the CPU one frame per thread, up to 8 at once (one 256 x 256
-   *  frame keeps two cores only partly busy: its small convolutions and the refinement's patch search do not
-   *  divide well); one at a time for U-RAFT on a GPU and for the demons, which spread each frame over ITK's threads. */
+  /** Frames registered at once, each by a copy of the method (RegistrationMethod::Clone) on
+   *  registration.uraft.threads / parallelFrames threads (at least one). The frames, in the order below, are split
+   *  into this many consecutive runs, one per thread; the first frame of each run starts from zero. 0 (the
+   *  default): as many as the method suits (RegistrationMethod::ConcurrentFrames: one per CPU thread for U-RAFT, up
+   *  to 8; one at a time for the others, which spread each frame over their threads). */
   unsigned int parallelFrames = 0;
   /** Start each frame's registration from the previous frame's field (the neighbour on the reference's side; not
    *  for the first frame of each run, see parallelFrames): respiratory motion changes little between frames, so this
    *  speeds up convergence and avoids local minima. */
   bool warmStart = true;
-  /** Settings of the demons methods (the variant is taken from `method`); they use ITK's global default number of
-   *  threads. */
-  DemonsParameters demons;
-
   /** Register the compensated frames to the reference again to measure the residual motion. */
   bool computeResidual = true;
   /** Compute CompensationResult::dominantFrequencyMap (a spectrum per pixel; about 0.5 s for 240 frames of
@@ -100,6 +77,10 @@ using CompensationProgressCallback = std::function<void(const CompensationProgre
  *  call at a time. Throws std::invalid_argument for an empty sequence or a reference frame out of range,
  *  std::runtime_error (or itk::ExceptionObject) from the registration. */
 DisplacementFieldSequence RegisterSequence(const ImageSequence & sequence, const CompensationParameters & parameters,
+                                           const std::function<void(std::size_t, std::size_t)> & callback = {});
+/** The same with a method already created, for several sequences (parameters.method and registration unused). */
+DisplacementFieldSequence RegisterSequence(const ImageSequence & sequence, RegistrationMethod & method,
+                                           const CompensationParameters & parameters,
                                            const std::function<void(std::size_t, std::size_t)> & callback = {});
 
 /** Every frame warped with its field: the motion-compensated sequence, on the fields' grid, same time stamps. */

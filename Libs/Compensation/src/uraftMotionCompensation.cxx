@@ -1,6 +1,5 @@
 #include "uraftMotionCompensation.h"
 
-#include "itkURAFTImageRegistrationFilter.h"
 #include "uraftFlowEstimator.h"
 #include "uraftImageIO.h"
 #include "uraftRegistrationMetrics.h"
@@ -22,40 +21,8 @@
 namespace uraft
 {
 
-std::string ToString(CompensationMethod method)
-{
-  switch (method)
-  {
-    case CompensationMethod::URAFT:
-      return "uraft";
-    case CompensationMethod::Demons:
-      return "demons";
-    case CompensationMethod::SymmetricDemons:
-      return "symmetricDemons";
-    case CompensationMethod::DiffeomorphicDemons:
-      return "diffeomorphicDemons";
-  }
-  throw std::invalid_argument("unknown compensation method");
-}
-
-CompensationMethod CompensationMethodFromString(std::string_view name)
-{
-  for (const auto method : { CompensationMethod::URAFT, CompensationMethod::Demons,
-                             CompensationMethod::SymmetricDemons, CompensationMethod::DiffeomorphicDemons })
-  {
-    if (name == ToString(method))
-    {
-      return method;
-    }
-  }
-  throw std::invalid_argument("unknown registration method \"" + std::string(name) +
-                              "\" (expected uraft, demons, symmetricDemons or diffeomorphicDemons)");
-}
-
 namespace
 {
-
-using URAFTFilterType = itk::URAFTImageRegistrationFilter<ImageType, ImageType, DisplacementFieldType>;
 
 DisplacementFieldType::Pointer ZeroField(const itk::ImageBase<2> * grid)
 {
@@ -67,94 +34,16 @@ DisplacementFieldType::Pointer ZeroField(const itk::ImageBase<2> * grid)
   return field;
 }
 
-/** Registers frames to one reference with the selected method; keeps the network loaded between frames. */
-class FrameRegistration
-{
-public:
-  FrameRegistration(const ImageType * reference, const CompensationParameters & parameters)
-    : m_Reference(reference)
-    , m_Parameters(parameters)
-    , m_Threads(parameters.uraft.threads)
-  {
-    if (parameters.method == CompensationMethod::URAFT)
-    {
-      // Loaded once, shared by every frame's filter.
-      m_Estimator = parameters.flowEstimator ? parameters.flowEstimator : LoadFlowEstimator(parameters.uraft);
-    }
-    else
-    {
-      m_Demons = parameters.demons;
-      m_Demons.variant = parameters.method == CompensationMethod::Demons            ? DemonsVariant::Thirion
-                         : parameters.method == CompensationMethod::SymmetricDemons ? DemonsVariant::SymmetricForces
-                                                                                    : DemonsVariant::Diffeomorphic;
-    }
-  }
-
-  /** A copy for one of several threads that register frames at once: its own estimator state (the reference's
-   *  encoding, the calibration) over the same network, computing on `threads` LibTorch threads. */
-  FrameRegistration ForOneOfSeveralThreads(int threads) const
-  {
-    FrameRegistration copy = *this;
-    if (m_Estimator)
-    {
-      copy.m_Estimator = std::make_shared<FlowEstimator>(m_Estimator->GetModel(), m_Estimator->Device());
-    }
-    copy.m_Threads = threads;
-    return copy;
-  }
-
-  bool RunsOnGPU() const { return m_Estimator && !m_Estimator->Device().is_cpu(); }
-
-  DisplacementFieldType::Pointer Register(const ImageType * frame, const DisplacementFieldType * initial) const
-  {
-    if (m_Parameters.method == CompensationMethod::URAFT)
-    {
-      auto filter = URAFTFilterType::New();
-      filter->SetFixedImage(m_Reference);
-      filter->SetMovingImage(frame);
-      if (initial)
-      {
-        filter->SetInitialDisplacementField(initial);
-      }
-      URAFTSettings settings = m_Parameters.uraft;
-      settings.threads = m_Threads;
-      filter->SetSettings(settings);
-      filter->SetFlowEstimator(m_Estimator);
-      filter->Update();
-      DisplacementFieldType::Pointer field = filter->GetOutput();
-      field->DisconnectPipeline();
-      return field;
-    }
-    DemonsParameters demons = m_Demons;
-    demons.initialField = initial;
-    return RegisterWithDemons(m_Reference, frame, demons);
-  }
-
-private:
-  const ImageType * m_Reference;
-  const CompensationParameters & m_Parameters;
-  int m_Threads;
-  std::shared_ptr<FlowEstimator> m_Estimator;
-  DemonsParameters m_Demons;
-};
-
 int AvailableThreads(const CompensationParameters & parameters)
 {
-  const int threads = parameters.uraft.threads;
+  const int threads = parameters.registration.uraft.threads;
   return threads > 0 ? threads : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
 }
 
-std::size_t ParallelFrames(const CompensationParameters & parameters, const FrameRegistration & registration)
+std::size_t ParallelFrames(const CompensationParameters & parameters, const RegistrationMethod & method)
 {
-  if (parameters.parallelFrames > 0)
-  {
-    return parameters.parallelFrames;
-  }
-  if (parameters.method != CompensationMethod::URAFT || registration.RunsOnGPU())
-  {
-    return 1;
-  }
-  return static_cast<std::size_t>(std::clamp(AvailableThreads(parameters), 1, 8));
+  return parameters.parallelFrames > 0 ? parameters.parallelFrames
+                                       : method.ConcurrentFrames(parameters.registration.uraft.threads);
 }
 
 /** LibTorch's intra-op thread count for a scope (threads started in it take this count), restored after it. */
@@ -221,10 +110,18 @@ DisplacementFieldSequence RegisterSequence(const ImageSequence & sequence, const
                                            const std::function<void(std::size_t, std::size_t)> & callback)
 {
   CheckSequence(sequence, parameters.referenceFrame);
+  const auto method = CreateRegistrationMethod(parameters.method, parameters.registration);
+  return RegisterSequence(sequence, *method, parameters, callback);
+}
+
+DisplacementFieldSequence RegisterSequence(const ImageSequence & sequence, RegistrationMethod & method,
+                                           const CompensationParameters & parameters,
+                                           const std::function<void(std::size_t, std::size_t)> & callback)
+{
+  CheckSequence(sequence, parameters.referenceFrame);
   const std::size_t n = sequence.frames.size();
   const std::size_t ref = parameters.referenceFrame;
   const ImageType * reference = sequence.frames[ref];
-  const FrameRegistration registration(reference, parameters);
 
   DisplacementFieldSequence result;
   result.fields.resize(n);
@@ -243,11 +140,11 @@ DisplacementFieldSequence RegisterSequence(const ImageSequence & sequence, const
   }
 
   // Run r registers order[r * size / runs, (r + 1) * size / runs) in order, each frame from its predecessor's field.
-  const std::size_t runs = std::max<std::size_t>(1, std::min(order.size(), ParallelFrames(parameters, registration)));
+  const std::size_t runs = std::max<std::size_t>(1, std::min(order.size(), ParallelFrames(parameters, method)));
   std::mutex progressLock;
   std::size_t done = 0;
   std::atomic<bool> failed{ false };
-  auto registerRun = [&](const FrameRegistration & runRegistration, std::size_t run) {
+  auto registerRun = [&](RegistrationMethod & runMethod, std::size_t run) {
     const std::size_t begin = run * order.size() / runs;
     const std::size_t end = (run + 1) * order.size() / runs;
     for (std::size_t k = begin; k < end && !failed; ++k)
@@ -255,7 +152,8 @@ DisplacementFieldSequence RegisterSequence(const ImageSequence & sequence, const
       const std::size_t i = order[k];
       const std::size_t neighbour = i > ref ? i - 1 : i + 1;
       const bool warm = parameters.warmStart && k > begin && order[k - 1] == neighbour;
-      result.fields[i] = runRegistration.Register(sequence.frames[i], warm ? result.fields[neighbour].GetPointer() : nullptr);
+      result.fields[i] =
+        runMethod.Register(reference, sequence.frames[i], warm ? result.fields[neighbour].GetPointer() : nullptr);
       if (callback)
       {
         const std::lock_guard<std::mutex> lock(progressLock);
@@ -265,21 +163,21 @@ DisplacementFieldSequence RegisterSequence(const ImageSequence & sequence, const
   };
   if (runs <= 1)
   {
-    registerRun(registration, 0);
+    registerRun(method, 0);
     return result;
   }
 
   const int threadsPerRun = std::max(1, AvailableThreads(parameters) / static_cast<int>(runs));
   const LibTorchThreadsScope threads(threadsPerRun);
-  std::vector<FrameRegistration> runRegistrations;
+  std::vector<std::unique_ptr<RegistrationMethod>> runMethods;
   for (std::size_t run = 0; run < runs; ++run)
   {
-    runRegistrations.push_back(registration.ForOneOfSeveralThreads(threadsPerRun));
+    runMethods.push_back(method.Clone(threadsPerRun));
   }
   RunConcurrently(runs, [&](std::size_t run) {
     try
     {
-      registerRun(runRegistrations[run], run);
+      registerRun(*runMethods[run], run);
     }
     catch (...)
     {
@@ -439,14 +337,14 @@ void CheckCompensationInput(const ImageSequence & sequence, const CompensationPa
 }
 
 /** The compensated frames registered to the reference again: the motion compensation left. */
-void MeasureResidual(const CompensationParameters & parameters, const CompensationProgressReport & progress,
-                     CompensationResult & result)
+void MeasureResidual(RegistrationMethod & method, const CompensationParameters & parameters,
+                     const CompensationProgressReport & progress, CompensationResult & result)
 {
   CompensationParameters residual = parameters;
   residual.warmStart = false; // the residual is small and not smooth in time: every frame starts from zero
   const std::size_t n = result.compensated.frames.size();
   progress.Frames(CompensationProgress::Stage::Residual, 0, n - 1);
-  result.residualFields = RegisterSequence(result.compensated, residual, [&](std::size_t done, std::size_t total) {
+  result.residualFields = RegisterSequence(result.compensated, method, residual, [&](std::size_t done, std::size_t total) {
     progress.Frames(CompensationProgress::Stage::Residual, done, total);
   });
   result.meanDisplacementAfter = MeanDisplacementPerFrame(result.residualFields, parameters.region);
@@ -482,23 +380,19 @@ void AnalyseRespiration(const ImageSequence & sequence, const CompensationParame
 
 } // namespace
 
-CompensationResult CompensateRespiratoryMotion(const ImageSequence & sequence, const CompensationParameters & settings,
+CompensationResult CompensateRespiratoryMotion(const ImageSequence & sequence, const CompensationParameters & parameters,
                                                const CompensationProgressCallback & callback)
 {
   CompensationResult result;
-  CheckCompensationInput(sequence, settings, result);
+  CheckCompensationInput(sequence, parameters, result);
 
-  // Load: one network for the registration and the residual registration.
-  CompensationParameters parameters = settings;
-  if (parameters.method == CompensationMethod::URAFT && !parameters.flowEstimator)
-  {
-    parameters.flowEstimator = LoadFlowEstimator(parameters.uraft);
-  }
+  // Load: one method (one network) for the registration and the residual registration.
+  const auto method = CreateRegistrationMethod(parameters.method, parameters.registration);
   const CompensationProgressReport progress(callback, parameters.computeResidual);
 
   // Register every frame to the reference.
   progress.Frames(CompensationProgress::Stage::Registration, 0, sequence.frames.size() - 1);
-  result.fields = RegisterSequence(sequence, parameters, [&](std::size_t done, std::size_t total) {
+  result.fields = RegisterSequence(sequence, *method, parameters, [&](std::size_t done, std::size_t total) {
     progress.Frames(CompensationProgress::Stage::Registration, done, total);
   });
 
@@ -510,7 +404,7 @@ CompensationResult CompensateRespiratoryMotion(const ImageSequence & sequence, c
 
   if (parameters.computeResidual)
   {
-    MeasureResidual(parameters, progress, result);
+    MeasureResidual(*method, parameters, progress, result);
   }
 
   progress.Analysis(false);

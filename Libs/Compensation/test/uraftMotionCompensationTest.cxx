@@ -109,15 +109,15 @@ std::shared_ptr<FlowEstimator> UntrainedModel()
 }
 
 /** Compensates the tissue's breathing sequence and checks it against the truth; returns the share of the true motion
- *  removed. `uraft` and `estimator` (null: the settings' model) apply to CompensationMethod::URAFT. */
-double CheckAccuracy(Tissue tissue, CompensationMethod method, const URAFTSettings & uraft = {},
+ *  removed. `uraft` and `estimator` (null: the settings' model) apply to the uraft method. */
+double CheckAccuracy(Tissue tissue, const std::string & method, const URAFTSettings & uraft = {},
                      std::shared_ptr<FlowEstimator> estimator = {})
 {
   const RespiratorySimulation simulation = SimulateRespiratoryUltrasound(Breathing(tissue));
   CompensationParameters parameters;
   parameters.method = method;
-  parameters.uraft = uraft;
-  parameters.flowEstimator = std::move(estimator);
+  parameters.registration.uraft = uraft;
+  parameters.registration.flowEstimator = std::move(estimator);
   parameters.region = Inner();
   parameters.computeResidual = false; // measured against the ground truth instead (and in the tests below)
   const CompensationResult result = CompensateRespiratoryMotion(simulation.sequence, parameters);
@@ -125,7 +125,7 @@ double CheckAccuracy(Tissue tissue, CompensationMethod method, const URAFTSettin
   const auto [residual, motion] = ResidualAgainstTruth(result.fields, simulation.groundTruth);
   const double ncc = MeanNCC(simulation.sequence, simulation.sequence.frames[0]);
   const double nccCompensated = MeanNCC(result.compensated, simulation.sequence.frames[0]);
-  std::cout << ToString(tissue) << " / " << ToString(method) << ": true motion " << motion
+  std::cout << ToString(tissue) << " / " << method << ": true motion " << motion
             << " mm, residual against truth " << residual << " mm (" << 100.0 * (1.0 - residual / motion)
             << " % less); mean displacement found " << result.reduction.before << " mm; NCC to the reference " << ncc
             << " -> " << nccCompensated << "; rate " << result.respirationRate << " vs true "
@@ -146,24 +146,22 @@ URAFTSettings NetworkAlone()
   return settings;
 }
 
-TEST(MotionCompensation, MethodNames)
+TEST(MotionCompensation, AnUnknownMethodIsRefusedBeforeAnyRegistration)
 {
-  for (const auto method : { CompensationMethod::URAFT, CompensationMethod::Demons, CompensationMethod::SymmetricDemons,
-                             CompensationMethod::DiffeomorphicDemons })
-  {
-    EXPECT_EQ(CompensationMethodFromString(ToString(method)), method);
-  }
-  EXPECT_THROW(CompensationMethodFromString("bspline"), std::invalid_argument);
+  const RespiratorySimulation simulation = SimulateRespiratoryUltrasound(Breathing(Tissue::Lung, 4));
+  CompensationParameters parameters;
+  parameters.method = "bspline";
+  EXPECT_THROW(CompensateRespiratoryMotion(simulation.sequence, parameters), std::invalid_argument);
 }
 
 TEST(MotionCompensation, DiffeomorphicDemonsLungCutsResidualMotionAndFindsTheRate)
 {
-  CheckAccuracy(Tissue::Lung, CompensationMethod::DiffeomorphicDemons);
+  CheckAccuracy(Tissue::Lung, "diffeomorphicDemons");
 }
 
 TEST(MotionCompensation, DiffeomorphicDemonsLiverCutsResidualMotionAndFindsTheRate)
 {
-  CheckAccuracy(Tissue::Liver, CompensationMethod::DiffeomorphicDemons);
+  CheckAccuracy(Tissue::Liver, "diffeomorphicDemons");
 }
 
 TEST(MotionCompensation, ModelQualityURAFTLungCutsResidualMotionAndFindsTheRate)
@@ -172,7 +170,7 @@ TEST(MotionCompensation, ModelQualityURAFTLungCutsResidualMotionAndFindsTheRate)
   {
     GTEST_SKIP() << "no U-RAFT model: " << missing;
   }
-  EXPECT_GT(CheckAccuracy(Tissue::Lung, CompensationMethod::URAFT), 0.82); // today's 85.0 % (Docs/Results.md)
+  EXPECT_GT(CheckAccuracy(Tissue::Lung, "uraft"), 0.82); // today's 85.0 % (Docs/Results.md)
 }
 
 TEST(MotionCompensation, ModelQualityURAFTLiverCutsResidualMotionAndFindsTheRate)
@@ -181,7 +179,7 @@ TEST(MotionCompensation, ModelQualityURAFTLiverCutsResidualMotionAndFindsTheRate
   {
     GTEST_SKIP() << "no U-RAFT model: " << missing;
   }
-  EXPECT_GT(CheckAccuracy(Tissue::Liver, CompensationMethod::URAFT), 0.88); // today's 90.2 %
+  EXPECT_GT(CheckAccuracy(Tissue::Liver, "uraft"), 0.88); // today's 90.2 %
 }
 
 TEST(MotionCompensation, ModelQualityURAFTNetworkAloneBeatsItsUntrainedControl)
@@ -190,11 +188,11 @@ TEST(MotionCompensation, ModelQualityURAFTNetworkAloneBeatsItsUntrainedControl)
   {
     GTEST_SKIP() << "no U-RAFT model: " << missing;
   }
-  const double shipped = CheckAccuracy(Tissue::Lung, CompensationMethod::URAFT, NetworkAlone());
+  const double shipped = CheckAccuracy(Tissue::Lung, "uraft", NetworkAlone());
   const RespiratorySimulation simulation = SimulateRespiratoryUltrasound(Breathing(Tissue::Lung));
   CompensationParameters parameters;
-  parameters.uraft = NetworkAlone();
-  parameters.flowEstimator = UntrainedModel();
+  parameters.registration.uraft = NetworkAlone();
+  parameters.registration.flowEstimator = UntrainedModel();
   parameters.computeResidual = false;
   parameters.region = Inner();
   const auto [residual, motion] = ResidualAgainstTruth(RegisterSequence(simulation.sequence, parameters),
@@ -216,8 +214,8 @@ TEST(URAFTNetworkAcceptance, CompensationOwesItsAccuracyToTheNetwork)
   }
   for (const Tissue tissue : { Tissue::Lung, Tissue::Liver })
   {
-    const double shipped = CheckAccuracy(tissue, CompensationMethod::URAFT);
-    const double untrained = CheckAccuracy(tissue, CompensationMethod::URAFT, {}, UntrainedModel());
+    const double shipped = CheckAccuracy(tissue, "uraft");
+    const double untrained = CheckAccuracy(tissue, "uraft", {}, UntrainedModel());
     EXPECT_GT(1.0 - untrained, 1.25 * (1.0 - shipped))
       << ToString(tissue) << ": " << 100.0 * shipped << " % of the motion removed, untrained " << 100.0 * untrained
       << " %: the untrained network does as well";
@@ -233,9 +231,9 @@ TEST(MotionCompensation, ModelQualityURAFTLeavesLessResidualMotionThanDemons)
   const RespiratorySimulation simulation = SimulateRespiratoryUltrasound(Breathing(Tissue::Lung, 24));
   CompensationParameters parameters;
   parameters.computeResidual = false;
-  parameters.method = CompensationMethod::URAFT;
+  parameters.method = "uraft";
   const auto uraft = ResidualAgainstTruth(RegisterSequence(simulation.sequence, parameters), simulation.groundTruth);
-  parameters.method = CompensationMethod::DiffeomorphicDemons;
+  parameters.method = "diffeomorphicDemons";
   const auto demons = ResidualAgainstTruth(RegisterSequence(simulation.sequence, parameters), simulation.groundTruth);
   std::cout << "residual against truth: uraft " << uraft.first << " mm, diffeomorphic demons " << demons.first
             << " mm (true motion " << uraft.second << " mm)" << std::endl;
@@ -252,7 +250,7 @@ TEST(MotionCompensation, FramesRegisteredInParallelRunsMatchOneAtATime)
   }
   const RespiratorySimulation simulation = SimulateRespiratoryUltrasound(Breathing(Tissue::Liver, 24));
   CompensationParameters parameters;
-  parameters.method = CompensationMethod::URAFT;
+  parameters.method = "uraft";
   parameters.referenceFrame = 4; // runs in both directions from the reference
   parameters.parallelFrames = 1;
   const auto oneAtATime = RegisterSequence(simulation.sequence, parameters);
@@ -289,11 +287,11 @@ TEST(MotionCompensation, AFailureInAParallelRunReachesTheCaller)
 {
   const RespiratorySimulation simulation = SimulateRespiratoryUltrasound(Breathing(Tissue::Liver, 6));
   CompensationParameters parameters;
-  parameters.method = CompensationMethod::Demons;
+  parameters.method = "demons";
   parameters.parallelFrames = 2;
-  parameters.demons.iterations.assign(17, 10); // more pyramid levels than a 64-pixel frame has
+  parameters.registration.demons.iterations.assign(17, 10); // more pyramid levels than a 64-pixel frame has
   EXPECT_THROW(RegisterSequence(simulation.sequence, parameters), std::invalid_argument);
-  parameters.demons.iterations.assign(2, 10);
+  parameters.registration.demons.iterations.assign(2, 10);
   const auto fields = RegisterSequence(simulation.sequence, parameters);
   EXPECT_EQ(fields.fields.size(), 6u);
 }
@@ -302,8 +300,8 @@ TEST(MotionCompensation, URAFTWithAMissingModelFailsClearly)
 {
   const RespiratorySimulation simulation = SimulateRespiratoryUltrasound(Breathing(Tissue::Liver, 4));
   CompensationParameters parameters;
-  parameters.method = CompensationMethod::URAFT;
-  parameters.uraft.modelFileName = "/nonexistent/uraft-small.pt";
+  parameters.method = "uraft";
+  parameters.registration.uraft.modelFileName = "/nonexistent/uraft-small.pt";
   try
   {
     CompensateRespiratoryMotion(simulation.sequence, parameters);
@@ -319,7 +317,7 @@ TEST(MotionCompensation, OtherReferenceFrameWarmStartAndProgress)
 {
   const RespiratorySimulation simulation = SimulateRespiratoryUltrasound(Breathing(Tissue::Liver, 24));
   CompensationParameters parameters;
-  parameters.method = CompensationMethod::DiffeomorphicDemons;
+  parameters.method = "diffeomorphicDemons";
   parameters.referenceFrame = 12;
   parameters.region = Inner();
   std::vector<CompensationProgress> progress;
@@ -367,7 +365,7 @@ TEST(MotionCompensation, FrequencyMapOnlyWhenAsked)
 {
   const RespiratorySimulation simulation = SimulateRespiratoryUltrasound(Breathing(Tissue::Liver, 16));
   CompensationParameters parameters;
-  parameters.method = CompensationMethod::Demons;
+  parameters.method = "demons";
   parameters.computeResidual = false;
   const CompensationResult withMap = CompensateRespiratoryMotion(simulation.sequence, parameters);
   parameters.computeFrequencyMap = false;
@@ -403,7 +401,7 @@ TEST(MotionCompensation, BadInputsFailBeforeAnyWork)
 {
   const RespiratorySimulation simulation = SimulateRespiratoryUltrasound(Breathing(Tissue::Liver, 3));
   CompensationParameters parameters;
-  parameters.method = CompensationMethod::Demons;
+  parameters.method = "demons";
 
   ImageSequence single;
   single.frames = { simulation.sequence.frames[0] };

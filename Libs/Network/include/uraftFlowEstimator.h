@@ -3,6 +3,7 @@
 
 #include "uraftInferencePrecision.h"
 #include "uraftModelFile.h"
+#include "uraftNetworkGrid.h"
 
 #include <torch/torch.h>
 
@@ -21,12 +22,12 @@ void SetNumberOfThreads(int threads);
 
 /** Inference with a trained model on raw 2-D images: robust intensity normalisation, padding to the network's
  *  grid, no autograd. Images are (H, W) float tensors in any intensity range; flows are (2, H, W), x then y, in
- *  pixels, with fixed(x) ~ moving(x + u(x)). Works for any size from MinimumSize upward; smaller images and sizes
- *  that are not multiples of 8 are padded by replication. */
+ *  pixels, with fixed(x) ~ moving(x + u(x)). Works for any size from MinimumSize upward; the grid the network sees
+ *  (the scale and the padding) is the NetworkGrid's. */
 class FlowEstimator
 {
 public:
-  static constexpr int64_t MinimumSize = 16;
+  static constexpr int64_t MinimumSize = NetworkGrid::MinimumSize;
 
   explicit FlowEstimator(Model model, torch::Device device = torch::kCPU);
 
@@ -83,15 +84,15 @@ public:
   int LastIterations() const { return m_LastIterations; }
 
 private:
-  torch::Tensor Prepare(const torch::Tensor & image, Padding & padding) const;
+  /** The image normalised and on the grid, on the device. */
+  torch::Tensor Prepare(const torch::Tensor & image, const NetworkGrid & grid) const;
+  /** An initial flow of the reference's size on the reference's grid, on the device. */
   torch::Tensor PrepareFlow(const torch::Tensor & flow) const;
-  /** Height and width of what the network sees of an image of this size (see SetNetworkScale). */
-  std::array<int64_t, 2> NetworkSize(int64_t height, int64_t width) const;
   /** One estimate by the network, without the residual passes. */
   torch::Tensor EstimateOnce(const torch::Tensor & moving, const torch::Tensor & initialFlow);
   /** The estimator of the residual passes: this one's model and settings at the residual scale. */
   FlowEstimator & ResidualEstimator();
-  /** Correlation bytes on a network grid of this size, before padding. */
+  /** Correlation bytes on a padded network grid of this size. */
   double NetworkGridMemoryBytes(int64_t height, int64_t width) const;
   /** Refuses work on a network grid of this size over the memory budget. */
   void CheckMemory(int64_t height, int64_t width) const;
@@ -103,8 +104,7 @@ private:
   double m_MemoryBudget = 4.0e9;
   int m_LastIterations = 0;
   FixedImageEncoding m_Reference;
-  Padding m_ReferencePadding;
-  std::vector<int64_t> m_ReferenceSize;
+  NetworkGrid m_ReferenceGrid;
   torch::Tensor m_ReferenceImage; ///< the encoded reference as given (float), to recognise it again
   InferencePrecision m_Precision = InferencePrecision::Auto;
   double m_NetworkScale = 1.0;

@@ -13,8 +13,6 @@
 namespace uraft
 {
 
-namespace F = torch::nn::functional;
-
 namespace
 {
 
@@ -143,14 +141,6 @@ CheckScale(double scale, const std::string & what)
   }
 }
 
-/** A side of length pixels resampled by scale; shrinking stops at the network's minimum and leaves a side already
- *  below it as it is. */
-int64_t
-ScaledLength(int64_t length, double scale)
-{
-  const auto rounded = static_cast<int64_t>(std::llround(static_cast<double>(length) * scale));
-  return std::max(std::min(length, FlowEstimator::MinimumSize), rounded);
-}
 } // namespace
 
 void
@@ -175,12 +165,6 @@ FlowEstimator::SetResidualPasses(int passes)
     throw std::runtime_error("the number of residual passes cannot be negative (" + std::to_string(passes) + ")");
   }
   m_ResidualPasses = passes;
-}
-
-std::array<int64_t, 2>
-FlowEstimator::NetworkSize(int64_t height, int64_t width) const
-{
-  return { ScaledLength(height, m_NetworkScale), ScaledLength(width, m_NetworkScale) };
 }
 
 FlowEstimator &
@@ -212,12 +196,12 @@ FlowEstimator::UsesBFloat16() const
 double
 FlowEstimator::CorrelationMemoryBytes(int64_t height, int64_t width) const
 {
-  const auto size = NetworkSize(height, width);
+  const auto size = NetworkGrid(height, width, m_NetworkScale).PaddedSize();
   const double bytes = NetworkGridMemoryBytes(size[0], size[1]);
   if (m_ResidualPasses > 0)
   {
-    return std::max(bytes,
-                    NetworkGridMemoryBytes(ScaledLength(height, ResidualScale), ScaledLength(width, ResidualScale)));
+    const auto residual = NetworkGrid(height, width, ResidualScale).PaddedSize();
+    return std::max(bytes, NetworkGridMemoryBytes(residual[0], residual[1]));
   }
   return bytes;
 }
@@ -225,9 +209,8 @@ FlowEstimator::CorrelationMemoryBytes(int64_t height, int64_t width) const
 double
 FlowEstimator::NetworkGridMemoryBytes(int64_t height, int64_t width) const
 {
-  // Padded to a multiple of 8 and to at least 64 pixels (see Prepare), at 1/8 resolution.
-  const auto featureHeight = std::max<int64_t>(64, (height + 7) / 8 * 8) / 8;
-  const auto featureWidth = std::max<int64_t>(64, (width + 7) / 8 * 8) / 8;
+  const auto featureHeight = height / 8;
+  const auto featureWidth = width / 8;
   const auto & configuration = m_Model.network->Configuration();
   if (UsesOnDemandCorrelation(GetCorrelationMode(), featureHeight, featureWidth, EffectiveIterations()))
   {
@@ -258,26 +241,13 @@ FlowEstimator::CheckMemory(int64_t height, int64_t width) const
 }
 
 torch::Tensor
-FlowEstimator::Prepare(const torch::Tensor & image, Padding & padding) const
+FlowEstimator::Prepare(const torch::Tensor & image, const NetworkGrid & grid) const
 {
-  TORCH_CHECK(image.dim() == 2, "expected a 2-D image tensor");
-  if (image.size(0) < MinimumSize || image.size(1) < MinimumSize)
-  {
-    throw std::runtime_error("images must be at least " + std::to_string(MinimumSize) + "x" +
-                             std::to_string(MinimumSize) + " pixels");
-  }
-  const auto size = NetworkSize(image.size(0), image.size(1));
-  auto batch = ResizeImages(image.to(torch::kFloat).unsqueeze(0).unsqueeze(0), size[0], size[1]);
-  batch = NormalizeIntensity(batch, m_Model.metadata.normalization);
-  // The 4-level pyramid needs at least 64 pixels; pad to that and to a multiple of 8.
-  padding.bottom = std::max<int64_t>(64, (size[0] + 7) / 8 * 8) - size[0];
-  padding.right = std::max<int64_t>(64, (size[1] + 7) / 8 * 8) - size[1];
-  if (padding.bottom > 0 || padding.right > 0)
-  {
-    batch = F::pad(batch, F::PadFuncOptions({ 0, padding.right, 0, padding.bottom }).mode(torch::kReplicate));
-  }
-  CheckMemory(batch.size(2), batch.size(3));
-  return batch.to(m_Device);
+  const auto size = grid.PaddedSize();
+  CheckMemory(size[0], size[1]);
+  // Normalised before padding, so that the replicated border does not weigh in the percentiles.
+  const auto batch = grid.Resample(image.to(torch::kFloat).unsqueeze(0).unsqueeze(0));
+  return grid.Pad(NormalizeIntensity(batch, m_Model.metadata.normalization)).to(m_Device);
 }
 
 torch::Tensor
@@ -287,18 +257,12 @@ FlowEstimator::PrepareFlow(const torch::Tensor & flow) const
   {
     return {};
   }
-  if (flow.dim() != 3 || flow.size(0) != 2 || flow.size(1) != m_ReferenceSize[0] || flow.size(2) != m_ReferenceSize[1])
+  const auto size = m_ReferenceGrid.ImageSize();
+  if (flow.dim() != 3 || flow.size(0) != 2 || flow.size(1) != size[0] || flow.size(2) != size[1])
   {
     throw std::runtime_error("the initial flow must be (2, H, W) with the fixed image's size");
   }
-  const auto size = NetworkSize(m_ReferenceSize[0], m_ReferenceSize[1]);
-  auto batch = ResizeFlows(flow.to(torch::kFloat).unsqueeze(0), size[0], size[1]);
-  if (m_ReferencePadding.bottom > 0 || m_ReferencePadding.right > 0)
-  {
-    batch = F::pad(batch,
-                   F::PadFuncOptions({ 0, m_ReferencePadding.right, 0, m_ReferencePadding.bottom }).mode(torch::kReplicate));
-  }
-  return batch.to(m_Device);
+  return m_ReferenceGrid.FlowsToNetwork(flow.to(torch::kFloat).unsqueeze(0)).to(m_Device);
 }
 
 torch::Tensor
@@ -318,13 +282,15 @@ FlowEstimator::Estimate(const torch::Tensor & fixed, const torch::Tensor & movin
 void
 FlowEstimator::SetReference(const torch::Tensor & fixed)
 {
+  TORCH_CHECK(fixed.dim() == 2, "expected a 2-D image tensor");
   torch::InferenceMode inference;
-  auto batch = Prepare(fixed, m_ReferencePadding);
+  const NetworkGrid grid(fixed.size(0), fixed.size(1), m_NetworkScale);
+  const auto batch = Prepare(fixed, grid);
   {
     BFloat16Scope precision(UsesBFloat16());
     m_Reference = InFloat(m_Model.network->EncodeFixed(batch));
   }
-  m_ReferenceSize = { fixed.size(0), fixed.size(1) };
+  m_ReferenceGrid = grid;
   m_ReferenceImage = fixed.to(torch::kFloat, /*non_blocking=*/false, /*copy=*/true);
   m_ZeroMotionResponse = torch::Tensor();
 }
@@ -333,7 +299,8 @@ torch::Tensor
 FlowEstimator::EstimateToReference(const torch::Tensor & moving, const torch::Tensor & initialFlow)
 {
   TORCH_CHECK(m_Reference.features.defined(), "no reference image set");
-  if (moving.dim() != 2 || moving.size(0) != m_ReferenceSize[0] || moving.size(1) != m_ReferenceSize[1])
+  const auto size = m_ReferenceGrid.ImageSize();
+  if (moving.dim() != 2 || moving.size(0) != size[0] || moving.size(1) != size[1])
   {
     throw std::runtime_error("the moving image must have the size of the fixed image");
   }
@@ -361,8 +328,7 @@ torch::Tensor
 FlowEstimator::EstimateOnce(const torch::Tensor & moving, const torch::Tensor & initialFlow)
 {
   torch::InferenceMode inference;
-  Padding padding;
-  auto movingBatch = Prepare(moving, padding);
+  const auto movingBatch = Prepare(moving, m_ReferenceGrid);
   BFloat16Scope precision(UsesBFloat16());
   auto movingFeatures = m_Model.network->EncodeMoving(movingBatch).to(torch::kFloat);
   const int iterations = EffectiveIterations();
@@ -383,7 +349,7 @@ FlowEstimator::EstimateOnce(const torch::Tensor & moving, const torch::Tensor & 
     }
     padded = padded - m_ZeroMotionResponse;
   }
-  auto flow = ResizeFlows(Unpad(padded, m_ReferencePadding), m_ReferenceSize[0], m_ReferenceSize[1]).squeeze(0);
+  const auto flow = m_ReferenceGrid.FlowsFromNetwork(padded).squeeze(0);
   return flow.to(torch::kCPU).contiguous();
 }
 

@@ -2,7 +2,6 @@
 #define uraftFieldRefinement_h
 
 #include "uraftDenseInverseSearchRefinement.h"
-#include "uraftVariationalRefinement.h"
 
 #include <iosfwd>
 #include <string>
@@ -12,17 +11,15 @@ namespace uraft
 
 /** How the network's field, which it estimates at 1/8 resolution, is refined at full resolution.
  *  DenseInverseSearch (the default) matches patches coarse to fine from the network's field
- *  (uraftDenseInverseSearchRefinement.h); Variational minimises an intensity, gradient and smoothness energy
- *  linearised around it (uraftVariationalRefinement.h); None keeps the network's field. Measured in
- *  Docs/Results.md. */
+ *  (uraftDenseInverseSearchRefinement.h); None keeps the network's field, for the network's own accuracy or where
+ *  OpenCV's refinement is not wanted. Measured in Docs/Results.md. */
 enum class FieldRefinement
 {
   None,
-  DenseInverseSearch,
-  Variational
+  DenseInverseSearch
 };
 
-/** "none", "dis" or "variational"; throws std::invalid_argument otherwise. */
+/** "none" or "dis"; throws std::invalid_argument otherwise. */
 FieldRefinement ParseFieldRefinement(const std::string & name);
 std::string ToString(FieldRefinement refinement);
 std::ostream & operator<<(std::ostream & os, FieldRefinement refinement);
@@ -32,7 +29,6 @@ struct FieldRefinementParameters
 {
   FieldRefinement method = FieldRefinement::DenseInverseSearch;
   DenseInverseSearchParameters denseInverseSearch;
-  VariationalRefinementParameters variational;
 };
 
 /** The parameters that the command lines' --fieldRefinement and --disPreset name, other settings at their

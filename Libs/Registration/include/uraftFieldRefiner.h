@@ -21,7 +21,7 @@ public:
   virtual std::string Describe() const = 0;
 };
 
-/** The refiner of these parameters (dense inverse search or variational); null for FieldRefinement::None. */
+/** The refiner of these parameters (dense inverse search); null for FieldRefinement::None. */
 std::shared_ptr<const FieldRefiner> CreateFieldRefiner(const FieldRefinementParameters & parameters);
 
 } // namespace uraft

@@ -14,14 +14,14 @@ namespace uraft
 FieldRefinement
 ParseFieldRefinement(const std::string & name)
 {
-  for (const auto refinement : { FieldRefinement::None, FieldRefinement::DenseInverseSearch, FieldRefinement::Variational })
+  for (const auto refinement : { FieldRefinement::None, FieldRefinement::DenseInverseSearch })
   {
     if (name == ToString(refinement))
     {
       return refinement;
     }
   }
-  throw std::invalid_argument("unknown refinement '" + name + "' (expected dis, variational or none)");
+  throw std::invalid_argument("unknown refinement '" + name + "' (expected dis or none)");
 }
 
 std::string
@@ -33,8 +33,6 @@ ToString(FieldRefinement refinement)
       return "none";
     case FieldRefinement::DenseInverseSearch:
       return "dis";
-    case FieldRefinement::Variational:
-      return "variational";
   }
   return "unknown";
 }
@@ -62,8 +60,6 @@ RefineFlow(const ImageType * fixed, const ImageType * moving, const torch::Tenso
   {
     case FieldRefinement::DenseInverseSearch:
       return RefineFlow(fixed, moving, flow, parameters.denseInverseSearch);
-    case FieldRefinement::Variational:
-      return RefineFlow(fixed, moving, flow, parameters.variational);
     case FieldRefinement::None:
       break;
   }
@@ -104,12 +100,6 @@ Describe(const FieldRefinementParameters & parameters)
     {
       text << search.gradientDescentIterations << ")";
     }
-  }
-  else if (parameters.method == FieldRefinement::Variational)
-  {
-    const auto & variational = parameters.variational;
-    text << " (" << variational.pyramidLevels << " levels, " << variational.fixedPointIterations << " x "
-         << variational.sorIterations << " iterations, smoothness " << variational.smoothnessWeight << ")";
   }
   return text.str();
 }

@@ -78,8 +78,15 @@ URAFTSettings::Print(std::ostream & os, const std::string & indent) const
   os << indent << "WarmStartIterations: " << warmStartIterations << '\n';
   os << indent << "ZeroMotionCalibration: " << (zeroMotionCalibration ? "On" : "Off") << '\n';
   os << indent << "Precision: " << ToString(precision) << '\n';
-  os << indent << "NetworkScale: " << resolved.networkScale
-     << (networkScale == AutomaticNetworkScale ? " (automatic)" : "") << '\n';
+  os << indent << "NetworkScale: " << resolved.networkScale;
+  if (networkScale == AutomaticNetworkScale)
+  {
+    // Resolved without an image: smaller images keep their full resolution.
+    os << (resolved.networkScale < 1.0 ? " (automatic; 1 where the shorter side is under " +
+                                           std::to_string(2 * HalfResolutionMinimumSide) + " pixels)"
+                                       : " (automatic)");
+  }
+  os << '\n';
   os << indent << "ResidualPasses: " << resolved.residualPasses
      << (residualPasses == AutomaticResidualPasses ? " (automatic)" : "") << '\n';
   os << indent << "FieldRefinement: " << Describe(fieldRefinement) << '\n';

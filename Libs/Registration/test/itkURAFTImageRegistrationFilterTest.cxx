@@ -159,13 +159,10 @@ TEST(URAFTImageRegistrationFilter, RefinesTheNetworksFieldByDenseInverseSearchBy
     EXPECT_NE(description.str().find("FieldRefiner: " + refiner), std::string::npos) << description.str();
     return MeanEndPointError(filter->GetOutput(), truth, interior);
   };
-  // The untrained network finds nothing; each refinement finds the bump from there.
+  // The untrained network finds nothing; the refinement finds the bump from there.
   const double network = run(FieldRefinement::None);
-  for (const auto refinement : { FieldRefinement::DenseInverseSearch, FieldRefinement::Variational })
-  {
-    const double refined = run(refinement);
-    EXPECT_LT(refined, 0.3 * network) << refinement << ": " << network << " -> " << refined << " mm";
-  }
+  const double refined = run(FieldRefinement::DenseInverseSearch);
+  EXPECT_LT(refined, 0.3 * network) << network << " -> " << refined << " mm";
 }
 
 TEST(URAFTImageRegistrationFilter, TheNetworkRunsAtHalfResolutionBeforeARefinementUnlessToldOtherwise)

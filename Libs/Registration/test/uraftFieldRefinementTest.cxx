@@ -1,4 +1,4 @@
-// Full-resolution refinements of a displacement field (dense inverse search and variational): accuracy from a
+// The full-resolution refinement of a displacement field (dense inverse search): accuracy from a
 // coarse start, the physical convention on a rotated anisotropic grid, a gain change, and errors.
 
 #include "uraftFieldRefinement.h"
@@ -157,9 +157,8 @@ TEST_P(FieldRefinementTest, SizesMustAgree)
 }
 
 INSTANTIATE_TEST_SUITE_P(EachRefinement, FieldRefinementTest,
-                         ::testing::Values(FieldRefinement::DenseInverseSearch, FieldRefinement::Variational),
-                         [](const auto & info) { return info.param == FieldRefinement::Variational ? "Variational"
-                                                                                                   : "DenseInverseSearch"; });
+                         ::testing::Values(FieldRefinement::DenseInverseSearch),
+                         [](const auto &) { return "DenseInverseSearch"; });
 
 TEST(FieldRefinement, DenseInverseSearchKeepsALargeMotionItStartsFrom)
 {
@@ -194,32 +193,30 @@ TEST(FieldRefinement, DenseInverseSearchRunsTheGradientDescentIterationsItIsGive
   }
 }
 
-TEST(FieldRefinement, NoneAndNoIterationsReturnTheField)
+TEST(FieldRefinement, NoneReturnsTheField)
 {
   const auto pair = BumpPair({});
   const auto start = Add(pair.truth, UniformField(pair.fixed, 0.1, 0.0));
   FieldRefinementParameters parameters;
   parameters.method = FieldRefinement::None;
   EXPECT_LT(MeanEndPointError(RefineDisplacementField(pair.fixed, pair.moving, start, parameters), start), 1e-6);
-  parameters.method = FieldRefinement::Variational;
-  parameters.variational.fixedPointIterations = 0;
-  EXPECT_LT(MeanEndPointError(RefineDisplacementField(pair.fixed, pair.moving, start, parameters), start), 1e-6);
 }
 
 TEST(FieldRefinement, NamesAndSettingsAreChecked)
 {
-  for (const auto refinement : { FieldRefinement::None, FieldRefinement::DenseInverseSearch, FieldRefinement::Variational })
+  for (const auto refinement : { FieldRefinement::None, FieldRefinement::DenseInverseSearch })
   {
     EXPECT_EQ(ParseFieldRefinement(ToString(refinement)), refinement);
   }
   EXPECT_THROW(ParseFieldRefinement("demons"), std::invalid_argument);
+  EXPECT_THROW(ParseFieldRefinement("variational"), std::invalid_argument);
   for (const char * preset : { "ultrafast", "fast", "medium" })
   {
     EXPECT_EQ(DenseInverseSearchPresetName(ParseDenseInverseSearchPreset(preset)), preset);
   }
   EXPECT_THROW(ParseDenseInverseSearchPreset("fine"), std::invalid_argument);
-  const auto parsed = ParseFieldRefinementParameters("variational", "fast");
-  EXPECT_EQ(parsed.method, FieldRefinement::Variational);
+  const auto parsed = ParseFieldRefinementParameters("dis", "fast");
+  EXPECT_EQ(parsed.method, FieldRefinement::DenseInverseSearch);
   EXPECT_EQ(DenseInverseSearchPresetName(parsed.denseInverseSearch.preset), "fast");
   EXPECT_THROW(ParseFieldRefinementParameters("dis", "fine"), std::invalid_argument);
 

@@ -81,7 +81,7 @@ TEST(URAFTSettings, PrintSaysWhatAutomaticResolvesTo)
 {
   std::ostringstream text;
   URAFTSettings{}.Print(text, "  ");
-  EXPECT_NE(text.str().find("  NetworkScale: 0.5 (automatic)\n"), std::string::npos) << text.str();
+  EXPECT_NE(text.str().find("  NetworkScale: 0.5 (automatic; 1 where the shorter side is under 128 pixels)\n"), std::string::npos) << text.str();
   EXPECT_NE(text.str().find("  ResidualPasses: 0 (automatic)\n"), std::string::npos) << text.str();
   EXPECT_NE(text.str().find("ModelFileName: (shipped model)"), std::string::npos) << text.str();
 }

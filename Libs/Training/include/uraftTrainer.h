@@ -28,11 +28,9 @@ struct TrainingOptions
   double perturbedStartFraction = 0.0;
   double perturbedStartAmplitude = 4.0; ///< pixels: largest component of the random starting flow
   /** Warp pairs: each batch's fixed images and their warp by a random smooth flow, augmented independently. The
-   *  correspondence comes from the warp, not from labels. Two optional terms use them: FeatureMatchingLoss, which
-   *  teaches the encoder features whose correlation peaks at the true match, and RAFT's L1 sequence loss against
-   *  the warp, which teaches the update to follow the correlation. The spatial transformer's loss alone taught
-   *  neither on a CPU budget (Docs/Notebook.md). Weights of 0 disable them. */
-  double featureMatchingWeight = 0.0;
+   *  correspondence comes from the warp, not from labels. RAFT's L1 sequence loss against the warp, of this weight
+   *  (0 disables it), teaches the update to follow the correlation, which the spatial transformer's loss alone did
+   *  not teach on a CPU budget (Docs/Notebook.md). */
   double warpFlowWeight = 0.0;
   double warpPairAmplitude = 12.0; ///< pixels: largest component of the random warp
   /** When positive (and below warpPairAmplitude), each warp pair's amplitude is drawn log-uniformly between this and
@@ -48,6 +46,13 @@ struct TrainingOptions
   double warpPairSpeckle = 0.25;
   UnsupervisedLossOptions loss;
   AugmentationOptions augmentation;
+  /** Terms kept for the runs that used them, not part of the current recipe (Docs/Training.md). */
+  struct Experimental
+  {
+    /** FeatureMatchingLoss on the warp pairs, which teaches the encoder features whose correlation peaks at the
+     *  true match; 0 disables it. */
+    double featureMatchingWeight = 0.0;
+  } experimental;
   int64_t validationInterval = 100; ///< steps between validation EPEs (0 disables)
   int64_t checkpointInterval = 100; ///< steps between checkpoints (0 disables)
   std::filesystem::path checkpointDirectory; ///< empty disables checkpoints and resuming

@@ -187,7 +187,7 @@ Trainer::Step(const TrainingSample & raw)
     auto cycle = DirectionalLoss(backward.flows, moving, fixedPrime, m_Options.loss);
     value.total = 0.5 * (value.total + cycle.total);
   }
-  if (m_Options.featureMatchingWeight > 0.0 || m_Options.warpFlowWeight > 0.0)
+  if (m_Options.experimental.featureMatchingWeight > 0.0 || m_Options.warpFlowWeight > 0.0)
   {
     AddWarpPairTerms(raw.fixed, value);
   }
@@ -273,7 +273,7 @@ Trainer::AddWarpPairTerms(const torch::Tensor & images, LossValue & value)
     flowTerm ? m_Model.network->EncodeFixed(fixed) : FixedImageEncoding{ m_Model.network->EncodeMoving(fixed), {}, {} };
   const auto matching = FeatureMatchingLoss(encoding.features, movingFeatures, pair.trueFlow);
   value.featureMatching = matching.item<double>();
-  value.total = value.total + m_Options.featureMatchingWeight * matching;
+  value.total = value.total + m_Options.experimental.featureMatchingWeight * matching;
   if (flowTerm)
   {
     // A warm start: the known warp with a random smooth error, as the previous frame's field is.

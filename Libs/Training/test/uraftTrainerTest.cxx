@@ -112,7 +112,7 @@ TEST(Trainer, LearnsToCorrectPerturbedStarts)
 TEST(Trainer, FeatureMatchingTeachesTheEncoderToFindTheKnownMatch)
 {
   TrainingOptions options = ShortRunOptions();
-  options.featureMatchingWeight = 1.0;
+  options.experimental.featureMatchingWeight = 1.0;
   options.warpPairAmplitude = 8.0;
   ExpectFallsByAFifth(RunOnOneSample(options, &TrainingProgress::featureMatching), 5);
 }

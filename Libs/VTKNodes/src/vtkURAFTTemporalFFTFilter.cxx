@@ -22,6 +22,8 @@
 #include <cmath>
 #include <exception>
 #include <numeric>
+#include <stdexcept>
+#include <string>
 
 vtkStandardNewMacro(vtkURAFTTemporalFFTFilter);
 
@@ -81,6 +83,182 @@ vtkSmartPointer<vtkImageData> ScalarsAsVectors(vtkImageData * image, vtkDataArra
   }
   copy->GetPointData()->SetScalars(vectors);
   return copy;
+}
+
+/** A respiratory signal and its sample rate; for an image input, also the fields it came from. */
+struct SampledSignal
+{
+  std::vector<double> signal;
+  double rate = 0.0;
+  uraft::DisplacementFieldSequence fields;
+};
+
+/** The signal of a 2D+t image of fields (or of scalars, taken as axial displacements), resampled uniformly where
+ *  its time stamps are not; the rate is `frameRate` when positive, else the time stamps' or the z spacing's. */
+SampledSignal SignalOfFields(vtkImageData * image, double frameRate, uraft::RespiratorySignalMethod method)
+{
+  vtkDataArray * data = image->GetPointData()->GetVectors();
+  if (!data)
+  {
+    data = image->GetPointData()->GetScalars();
+  }
+  if (!data && image->GetPointData()->GetNumberOfArrays() > 0)
+  {
+    data = image->GetPointData()->GetArray(0);
+  }
+  if (!data)
+  {
+    throw std::runtime_error("the input image has no point data");
+  }
+  SampledSignal sampled;
+  sampled.fields = uraft::ToITKDisplacementFieldSequence(
+    data->GetNumberOfComponents() == 1 ? ScalarsAsVectors(image, data).GetPointer() : image);
+  sampled.rate = frameRate;
+  if (!(sampled.rate > 0.0))
+  {
+    sampled.rate = RateFromTimes(sampled.fields.timestamps);
+  }
+  else
+  {
+    sampled.fields.timestamps.clear(); // an explicit frame rate: the samples are uniform
+  }
+  if (!(sampled.rate > 0.0))
+  {
+    throw std::runtime_error("cannot determine the frame rate (set FrameRate, a positive z spacing or Timestamps)");
+  }
+  sampled.signal = uraft::RespiratorySignal(sampled.fields, method);
+  if (sampled.fields.timestamps.size() == sampled.signal.size() &&
+      uraft::NeedsUniformResampling(sampled.fields.timestamps, sampled.rate))
+  {
+    sampled.signal = uraft::ResampleUniformly(sampled.fields.timestamps, sampled.signal, sampled.rate);
+  }
+  return sampled;
+}
+
+/** The signal of a table's column (the first one-component column that is not "time", or `columnName`); the rate
+ *  is `frameRate` when positive, else the "time" column's. */
+SampledSignal SignalOfTable(vtkTable * table, double frameRate, const std::string & columnName)
+{
+  vtkDataArray * time = nullptr;
+  vtkDataArray * column = nullptr;
+  for (vtkIdType c = 0; c < table->GetNumberOfColumns(); ++c)
+  {
+    auto * array = vtkDataArray::SafeDownCast(table->GetColumn(c));
+    if (!array || array->GetNumberOfComponents() != 1)
+    {
+      continue;
+    }
+    if (IsTimeColumn(array->GetName()))
+    {
+      time = array;
+    }
+    else if (!column && (columnName.empty() || (array->GetName() && columnName == array->GetName())))
+    {
+      column = array;
+    }
+  }
+  if (!column)
+  {
+    throw std::runtime_error("the table has no signal column" + (columnName.empty() ? "" : " named " + columnName));
+  }
+  SampledSignal sampled;
+  sampled.rate = frameRate;
+  if (!(sampled.rate > 0.0) && time && time->GetNumberOfTuples() > 1)
+  {
+    std::vector<double> times;
+    for (vtkIdType i = 0; i < time->GetNumberOfTuples(); ++i)
+    {
+      times.push_back(time->GetComponent(i, 0));
+    }
+    sampled.rate = RateFromTimes(times);
+  }
+  if (!(sampled.rate > 0.0))
+  {
+    throw std::runtime_error("cannot determine the sample rate (set FrameRate or give a \"time\" column)");
+  }
+  for (vtkIdType i = 0; i < column->GetNumberOfTuples(); ++i)
+  {
+    sampled.signal.push_back(column->GetComponent(i, 0));
+  }
+  return sampled;
+}
+
+/** The amplitude spectrum (mm) of the prepared (detrended, windowed, zero-padded) signal through vtkTableFFT; empty
+ *  for fewer than 4 samples. The peak is not searched. */
+uraft::Spectrum SpectrumThroughVTK(const std::vector<double> & signal, double rate,
+                                   const uraft::SpectrumParameters & parameters)
+{
+  uraft::Spectrum spectrum;
+  spectrum.sampleRate = rate;
+  if (signal.size() < 4)
+  {
+    return spectrum;
+  }
+  const std::vector<double> prepared = uraft::PrepareSignal(signal, parameters);
+  vtkNew<vtkDoubleArray> timeColumn;
+  timeColumn->SetName("time");
+  vtkNew<vtkDoubleArray> signalColumn;
+  signalColumn->SetName("signal");
+  timeColumn->SetNumberOfValues(static_cast<vtkIdType>(prepared.size()));
+  signalColumn->SetNumberOfValues(static_cast<vtkIdType>(prepared.size()));
+  for (std::size_t i = 0; i < prepared.size(); ++i)
+  {
+    timeColumn->SetValue(static_cast<vtkIdType>(i), static_cast<double>(i) / rate);
+    signalColumn->SetValue(static_cast<vtkIdType>(i), prepared[i]);
+  }
+  vtkNew<vtkTable> series;
+  series->AddColumn(timeColumn);
+  series->AddColumn(signalColumn);
+  vtkNew<vtkTableFFT> fft;
+  fft->SetInputData(series);
+  fft->OptimizeForRealInputOn();
+  fft->CreateFrequencyColumnOn();
+  fft->NormalizeOff();
+  fft->AverageFftOff();
+  fft->SetWindowingFunction(vtkTableFFT::RECTANGULAR); // the Hann window is already applied
+  fft->Update();
+  vtkTable * transformed = fft->GetOutput();
+  vtkDataArray * coefficients = vtkDataArray::SafeDownCast(transformed->GetColumnByName("FFT_signal"));
+  if (!coefficients)
+  {
+    throw std::runtime_error("vtkTableFFT gave no FFT_signal column");
+  }
+  vtkDataArray * frequencies = vtkDataArray::SafeDownCast(transformed->GetColumnByName("Frequency"));
+  const std::vector<double> window = uraft::HannWindow(signal.size());
+  const double windowSum = std::accumulate(window.begin(), window.end(), 0.0);
+  const vtkIdType bins =
+    std::min<vtkIdType>(coefficients->GetNumberOfTuples(), static_cast<vtkIdType>(prepared.size() / 2 + 1));
+  for (vtkIdType k = 0; k < bins; ++k)
+  {
+    const double magnitude = coefficients->GetNumberOfComponents() >= 2
+                               ? std::hypot(coefficients->GetComponent(k, 0), coefficients->GetComponent(k, 1))
+                               : std::abs(coefficients->GetComponent(k, 0));
+    spectrum.amplitude.push_back((k == 0 ? 1.0 : 2.0) * magnitude / windowSum);
+    spectrum.frequency.push_back(frequencies && frequencies->GetNumberOfTuples() > k
+                                   ? frequencies->GetComponent(k, 0)
+                                   : static_cast<double>(k) * rate / static_cast<double>(prepared.size()));
+  }
+  return spectrum;
+}
+
+/** The spectrum as the columns Frequency (Hz), Rate (breaths/min) and Amplitude (mm). */
+void FillSpectrumTable(const uraft::Spectrum & spectrum, vtkTable * table)
+{
+  vtkNew<vtkDoubleArray> frequency;
+  frequency->SetName("Frequency");
+  vtkNew<vtkDoubleArray> breaths;
+  breaths->SetName("Rate");
+  vtkNew<vtkDoubleArray> amplitude;
+  amplitude->SetName("Amplitude");
+  for (std::size_t k = 0; k < spectrum.frequency.size(); ++k)
+  {
+    frequency->InsertNextValue(spectrum.frequency[k]);
+    breaths->InsertNextValue(60.0 * spectrum.frequency[k]);
+    amplitude->InsertNextValue(spectrum.amplitude[k]);
+  }
+  table->AddColumn(frequency);
+  table->AddColumn(breaths);
+  table->AddColumn(amplitude);
 }
 
 } // namespace
@@ -207,183 +385,39 @@ int vtkURAFTTemporalFFTFilter::RequestData(vtkInformation *, vtkInformationVecto
   parameters.minimumRate = this->MinimumRate;
   parameters.maximumRate = this->MaximumRate;
   parameters.zeroPaddingFactor = static_cast<unsigned int>(this->ZeroPaddingFactor);
-
   try
   {
-    std::vector<double> signal;
-    double rate = this->FrameRate;
-    uraft::DisplacementFieldSequence fields;
+    // Read the signal, transform it, find its peak, write the outputs.
+    SampledSignal sampled;
     if (auto * image = vtkImageData::SafeDownCast(input))
     {
-      vtkDataArray * data = image->GetPointData()->GetVectors();
-      if (!data)
-      {
-        data = image->GetPointData()->GetScalars();
-      }
-      if (!data && image->GetPointData()->GetNumberOfArrays() > 0)
-      {
-        data = image->GetPointData()->GetArray(0);
-      }
-      if (!data)
-      {
-        vtkErrorMacro("the input image has no point data");
-        return 0;
-      }
-      fields = uraft::ToITKDisplacementFieldSequence(
-        data->GetNumberOfComponents() == 1 ? ScalarsAsVectors(image, data).GetPointer() : image);
-      if (!(rate > 0.0))
-      {
-        rate = RateFromTimes(fields.timestamps);
-      }
-      else
-      {
-        fields.timestamps.clear(); // an explicit frame rate: the samples are uniform
-      }
-      if (!(rate > 0.0))
-      {
-        vtkErrorMacro("cannot determine the frame rate (set FrameRate, a positive z spacing or Timestamps)");
-        return 0;
-      }
-      signal = uraft::RespiratorySignal(fields, this->SignalMethod == MeanAxial
-                                                  ? uraft::RespiratorySignalMethod::MeanAxial
-                                                  : uraft::RespiratorySignalMethod::PrincipalComponent);
-      if (fields.timestamps.size() == signal.size() && uraft::NeedsUniformResampling(fields.timestamps, rate))
-      {
-        signal = uraft::ResampleUniformly(fields.timestamps, signal, rate);
-      }
+      sampled = SignalOfFields(image, this->FrameRate,
+                               this->SignalMethod == MeanAxial ? uraft::RespiratorySignalMethod::MeanAxial
+                                                               : uraft::RespiratorySignalMethod::PrincipalComponent);
     }
     else if (auto * table = vtkTable::SafeDownCast(input))
     {
-      vtkDataArray * time = nullptr;
-      vtkDataArray * column = nullptr;
-      for (vtkIdType c = 0; c < table->GetNumberOfColumns(); ++c)
-      {
-        auto * array = vtkDataArray::SafeDownCast(table->GetColumn(c));
-        if (!array || array->GetNumberOfComponents() != 1)
-        {
-          continue;
-        }
-        if (IsTimeColumn(array->GetName()))
-        {
-          time = array;
-        }
-        else if (!column && (this->SignalColumn.empty() ||
-                             (array->GetName() && this->SignalColumn == array->GetName())))
-        {
-          column = array;
-        }
-      }
-      if (!column)
-      {
-        vtkErrorMacro("the table has no signal column" << (this->SignalColumn.empty() ? "" : " named ")
-                                                       << this->SignalColumn);
-        return 0;
-      }
-      if (!(rate > 0.0) && time && time->GetNumberOfTuples() > 1)
-      {
-        std::vector<double> times;
-        for (vtkIdType i = 0; i < time->GetNumberOfTuples(); ++i)
-        {
-          times.push_back(time->GetComponent(i, 0));
-        }
-        rate = RateFromTimes(times);
-      }
-      if (!(rate > 0.0))
-      {
-        vtkErrorMacro("cannot determine the sample rate (set FrameRate or give a \"time\" column)");
-        return 0;
-      }
-      for (vtkIdType i = 0; i < column->GetNumberOfTuples(); ++i)
-      {
-        signal.push_back(column->GetComponent(i, 0));
-      }
+      sampled = SignalOfTable(table, this->FrameRate, this->SignalColumn);
     }
     else
     {
-      vtkErrorMacro("the input must be a vtkImageData or a vtkTable");
-      return 0;
+      throw std::runtime_error("the input must be a vtkImageData or a vtkTable");
     }
 
-    // The spectrum through vtkTableFFT, of the prepared (detrended, windowed, zero-padded) signal.
-    const auto [low, high] = uraft::RespiratoryBand(rate, parameters);
-    uraft::Spectrum spectrum;
-    spectrum.sampleRate = rate;
-    if (signal.size() >= 4)
-    {
-      const std::vector<double> prepared = uraft::PrepareSignal(signal, parameters);
-      vtkNew<vtkDoubleArray> timeColumn;
-      timeColumn->SetName("time");
-      vtkNew<vtkDoubleArray> signalColumn;
-      signalColumn->SetName("signal");
-      timeColumn->SetNumberOfValues(static_cast<vtkIdType>(prepared.size()));
-      signalColumn->SetNumberOfValues(static_cast<vtkIdType>(prepared.size()));
-      for (std::size_t i = 0; i < prepared.size(); ++i)
-      {
-        timeColumn->SetValue(static_cast<vtkIdType>(i), static_cast<double>(i) / rate);
-        signalColumn->SetValue(static_cast<vtkIdType>(i), prepared[i]);
-      }
-      vtkNew<vtkTable> series;
-      series->AddColumn(timeColumn);
-      series->AddColumn(signalColumn);
-      vtkNew<vtkTableFFT> fft;
-      fft->SetInputData(series);
-      fft->OptimizeForRealInputOn();
-      fft->CreateFrequencyColumnOn();
-      fft->NormalizeOff();
-      fft->AverageFftOff();
-      fft->SetWindowingFunction(vtkTableFFT::RECTANGULAR); // the Hann window is already applied
-      fft->Update();
-      vtkTable * transformed = fft->GetOutput();
-      vtkDataArray * coefficients = vtkDataArray::SafeDownCast(transformed->GetColumnByName("FFT_signal"));
-      if (!coefficients)
-      {
-        vtkErrorMacro("vtkTableFFT gave no FFT_signal column");
-        return 0;
-      }
-      vtkDataArray * frequencies = vtkDataArray::SafeDownCast(transformed->GetColumnByName("Frequency"));
-      const std::vector<double> window = uraft::HannWindow(signal.size());
-      const double windowSum = std::accumulate(window.begin(), window.end(), 0.0);
-      const vtkIdType bins = std::min<vtkIdType>(coefficients->GetNumberOfTuples(),
-                                                 static_cast<vtkIdType>(prepared.size() / 2 + 1));
-      for (vtkIdType k = 0; k < bins; ++k)
-      {
-        const double magnitude = coefficients->GetNumberOfComponents() >= 2
-                                   ? std::hypot(coefficients->GetComponent(k, 0), coefficients->GetComponent(k, 1))
-                                   : std::abs(coefficients->GetComponent(k, 0));
-        spectrum.amplitude.push_back((k == 0 ? 1.0 : 2.0) * magnitude / windowSum);
-        spectrum.frequency.push_back(frequencies && frequencies->GetNumberOfTuples() > k
-                                       ? frequencies->GetComponent(k, 0)
-                                       : static_cast<double>(k) * rate / static_cast<double>(prepared.size()));
-      }
-    }
+    uraft::Spectrum spectrum = SpectrumThroughVTK(sampled.signal, sampled.rate, parameters);
+    const auto [low, high] = uraft::RespiratoryBand(sampled.rate, parameters);
     uraft::FindSpectralPeak(spectrum, low, high);
     this->RespirationRate = spectrum.Rate();
     this->DominantFrequency = spectrum.peakFound ? spectrum.peakFrequency : 0.0;
 
-    vtkNew<vtkDoubleArray> frequency;
-    frequency->SetName("Frequency");
-    vtkNew<vtkDoubleArray> breaths;
-    breaths->SetName("Rate");
-    vtkNew<vtkDoubleArray> amplitude;
-    amplitude->SetName("Amplitude");
-    for (std::size_t k = 0; k < spectrum.frequency.size(); ++k)
+    FillSpectrumTable(spectrum, spectrumOutput);
+    if (this->ComputeDominantFrequencyMap && !sampled.fields.fields.empty())
     {
-      frequency->InsertNextValue(spectrum.frequency[k]);
-      breaths->InsertNextValue(60.0 * spectrum.frequency[k]);
-      amplitude->InsertNextValue(spectrum.amplitude[k]);
+      vtkSmartPointer<vtkImageData> map =
+        uraft::ToVTKImage(uraft::DominantFrequencyMap(sampled.fields, sampled.rate, parameters).GetPointer());
+      map->GetPointData()->GetScalars()->SetName("DominantFrequency");
+      mapOutput->ShallowCopy(map);
     }
-    spectrumOutput->AddColumn(frequency);
-    spectrumOutput->AddColumn(breaths);
-    spectrumOutput->AddColumn(amplitude);
-
-    if (this->ComputeDominantFrequencyMap && !fields.fields.empty())
-    {
-      const auto map = uraft::DominantFrequencyMap(fields, rate, parameters);
-      vtkSmartPointer<vtkImageData> converted = uraft::ToVTKImage(map.GetPointer());
-      converted->GetPointData()->GetScalars()->SetName("DominantFrequency");
-      mapOutput->ShallowCopy(converted);
-    }
-
     for (vtkFieldData * data : { spectrumOutput->GetFieldData(), mapOutput->GetFieldData() })
     {
       AddValue(data, "RespirationRate", this->RespirationRate);

@@ -10,7 +10,7 @@
 #include "uraftMotionCompensation.h"
 #include "uraftProgressReporter.h"
 #include "uraftSequenceIO.h"
-#include "uraftURAFTSettingsArguments.h"
+#include "uraftRegistrationMethodArguments.h"
 
 #include "itkMultiThreaderBase.h"
 
@@ -91,12 +91,8 @@ void PrintSummary(const ImageSequence & sequence, const CompensationResult & r)
 CompensationParameters Parameters(const cli::Arguments & a)
 {
   CompensationParameters p;
-  p.method = CompensationMethodFromString(a.GetString("registrationMethod"));
-  p.uraft = cli::ReadURAFTSettings(a);
-  if (p.method != CompensationMethod::URAFT && a.GetInt("iterations") > 0)
-  {
-    p.demons.iterations.assign(p.demons.iterations.size(), static_cast<unsigned int>(a.GetInt("iterations")));
-  }
+  p.method = a.GetString("registrationMethod");
+  p.registration = cli::ReadRegistrationMethodSettings(a);
   p.parallelFrames = static_cast<unsigned int>(a.GetInt("parallelFrames"));
   p.region.borderMargin = static_cast<unsigned int>(a.GetInt("borderMargin"));
   p.spectrum.minimumRate = a.GetDouble("minimumRate");
@@ -143,9 +139,9 @@ int main(int argc, char * argv[])
 {
   return cli::RunModule(RespiratoryMotionCompensationXML, argc, argv, [](cli::Arguments & a) {
     CompensationParameters parameters = Parameters(a);
-    if (parameters.uraft.threads > 0)
+    if (parameters.registration.uraft.threads > 0)
     {
-      itk::MultiThreaderBase::SetGlobalDefaultNumberOfThreads(parameters.uraft.threads);
+      itk::MultiThreaderBase::SetGlobalDefaultNumberOfThreads(parameters.registration.uraft.threads);
     }
     cli::ProgressReporter progress("RespiratoryMotionCompensation", "Respiratory motion compensation");
     ImageSequence sequence = ReadSequence(a.GetString("inputSequence"), parameters.frameRate, 2);

@@ -92,13 +92,16 @@
     <string-enumeration>
       <name>registrationMethod</name>
       <label>Method</label>
-      <description><![CDATA[uraft: the U-RAFT network (the shipped model, or --model); demons: Thirion's demons; symmetricDemons: demons with symmetric forces; diffeomorphicDemons: diffeomorphic demons.]]></description>
+      <description><![CDATA[uraft: the U-RAFT network (the shipped model, or --model); demons, symmetricDemons, diffeomorphicDemons: ITK's demons with Thirion, symmetric or diffeomorphic forces; dis and farneback: OpenCV's optical flows; elastix: an elastix B-spline registration, where elastix is installed.]]></description>
       <longflag>registrationMethod</longflag>
       <default>uraft</default>
       <element>uraft</element>
       <element>demons</element>
       <element>symmetricDemons</element>
       <element>diffeomorphicDemons</element>
+      <element>dis</element>
+      <element>farneback</element>
+      <element>elastix</element>
     </string-enumeration>
     <file fileExtensions=".pt">
       <name>model</name>
@@ -155,11 +158,10 @@
     <string-enumeration>
       <name>fieldRefinement</name>
       <label>Field refinement</label>
-      <description><![CDATA[uraft: how the network's field, estimated at 1/8 resolution, is refined at full resolution. dis (the default) runs OpenCV's dense inverse search started from the network's field, variational runs OpenCV's variational refinement coarse to fine, and none keeps the network's field as it is.]]></description>
+      <description><![CDATA[uraft: how the network's field, estimated at 1/8 resolution, is refined at full resolution. dis (the default) runs OpenCV's dense inverse search started from the network's field; none keeps the network's field as it is.]]></description>
       <longflag>fieldRefinement</longflag>
       <default>dis</default>
       <element>dis</element>
-      <element>variational</element>
       <element>none</element>
     </string-enumeration>
     <string-enumeration>
@@ -187,7 +189,7 @@
     <integer>
       <name>residualPasses</name>
       <label>Residual passes</label>
-      <description><![CDATA[uraft: passes of the network on what its field leaves: the moving image is warped by the field so far, and the network, seeing both images at twice their resolution, registers the rest, which is composed with the field. -1 (the default) is two with --fieldRefinement none and none with a refinement.]]></description>
+      <description><![CDATA[uraft: passes of the network on what its field leaves: the moving image is warped by the field so far, and the network, seeing both images at twice their resolution, registers the rest, which is composed with the field. -1 (the default) is two with --fieldRefinement none and none with a refinement: the passes make the network's own field more accurate, at one network run each, where no refinement follows.]]></description>
       <longflag>residualPasses</longflag>
       <default>-1</default>
       <constraints>
@@ -215,6 +217,30 @@
       <element>cpu</element>
       <element>cuda</element>
     </string-enumeration>
+    <double>
+      <name>fieldSmoothingSigma</name>
+      <label>Field smoothing (pixels)</label>
+      <description><![CDATA[Demons: standard deviation of the Gaussian smoothing of the field after each iteration, in pixels of each pyramid level; 0 turns it off.]]></description>
+      <longflag>fieldSmoothingSigma</longflag>
+      <default>2.0</default>
+      <constraints>
+        <minimum>0</minimum>
+        <maximum>20</maximum>
+        <step>0.1</step>
+      </constraints>
+    </double>
+    <double>
+      <name>speckleSmoothingSigma</name>
+      <label>Speckle smoothing (pixels)</label>
+      <description><![CDATA[Demons: standard deviation of the Gaussian pre-smoothing of both images, in pixels; 0 turns it off.]]></description>
+      <longflag>speckleSmoothingSigma</longflag>
+      <default>1.0</default>
+      <constraints>
+        <minimum>0</minimum>
+        <maximum>10</maximum>
+        <step>0.1</step>
+      </constraints>
+    </double>
     <integer>
       <name>threads</name>
       <label>Threads</label>

@@ -1,11 +1,10 @@
-// The report's plots, drawn with OpenCV's drawing functions (no plotting library is needed).
+// The report's charts (uraft::plot) and image panels.
 
 #include "RespiratoryMotionCompensationReport.h"
 
-#include "uraftAtomicOutput.h"
+#include "uraftChart.h"
 
 #include <opencv2/core.hpp>
-#include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
 #include <algorithm>
@@ -19,192 +18,7 @@ namespace uraft::report
 namespace
 {
 
-const cv::Scalar Black(0, 0, 0);
-const cv::Scalar Gray(150, 150, 150);
-const cv::Scalar LightGray(225, 225, 225);
-const cv::Scalar White(255, 255, 255);
-const cv::Scalar Blue(180, 90, 20);   // BGR
-const cv::Scalar Orange(20, 130, 240);
-const cv::Scalar Red(40, 40, 215);
-const cv::Scalar BandColor(235, 225, 205);
-constexpr int Font = cv::FONT_HERSHEY_SIMPLEX;
-
-double NiceStep(double range, int ticks)
-{
-  if (!(range > 0.0) || !std::isfinite(range))
-  {
-    return 1.0;
-  }
-  const double raw = range / ticks;
-  const double magnitude = std::pow(10.0, std::floor(std::log10(raw)));
-  const double normalized = raw / magnitude;
-  const double nice = normalized < 1.5 ? 1.0 : normalized < 3.0 ? 2.0 : normalized < 7.0 ? 5.0 : 10.0;
-  return nice * magnitude;
-}
-
-std::string Number(double value, int decimals)
-{
-  std::ostringstream text;
-  text << std::fixed << std::setprecision(std::max(0, decimals)) << value;
-  return text.str();
-}
-
-int Decimals(double step)
-{
-  return std::max(0, static_cast<int>(std::ceil(-std::log10(step) - 1e-9)));
-}
-
-void Text(cv::Mat & image, const std::string & text, cv::Point origin, double scale = 0.5,
-          const cv::Scalar & color = Black, int thickness = 1)
-{
-  cv::putText(image, text, origin, Font, scale, color, thickness, cv::LINE_AA);
-}
-
-cv::Size TextSize(const std::string & text, double scale = 0.5, int thickness = 1)
-{
-  int baseline = 0;
-  return cv::getTextSize(text, Font, scale, thickness, &baseline);
-}
-
-/** A line chart with axes, ticks, grid, labels and a legend. */
-class Plot
-{
-public:
-  Plot(const std::string & title, const std::string & xLabel, const std::string & yLabel, double x0, double x1,
-       double y0, double y1)
-    : m_Canvas(540, 960, CV_8UC3, White)
-    , m_Area(90, 50, 960 - 90 - 30, 540 - 50 - 70)
-    , m_X0(x0)
-    , m_X1(x1 > x0 ? x1 : x0 + 1.0)
-    , m_Y0(y0)
-    , m_Y1(y1 > y0 ? y1 : y0 + 1.0)
-  {
-    Text(m_Canvas, title, { m_Area.x, 32 }, 0.7, Black, 2);
-    const double xStep = NiceStep(m_X1 - m_X0, 8);
-    for (double x = std::ceil(m_X0 / xStep) * xStep; x <= m_X1 + 1e-9 * xStep; x += xStep)
-    {
-      const int px = Map(x, m_Y0).x;
-      cv::line(m_Canvas, { px, m_Area.y }, { px, m_Area.y + m_Area.height }, LightGray, 1);
-      const std::string label = Number(x, Decimals(xStep));
-      Text(m_Canvas, label, { px - TextSize(label, 0.45).width / 2, m_Area.y + m_Area.height + 20 }, 0.45);
-    }
-    const double yStep = NiceStep(m_Y1 - m_Y0, 6);
-    for (double y = std::ceil(m_Y0 / yStep) * yStep; y <= m_Y1 + 1e-9 * yStep; y += yStep)
-    {
-      const int py = Map(m_X0, y).y;
-      cv::line(m_Canvas, { m_Area.x, py }, { m_Area.x + m_Area.width, py }, LightGray, 1);
-      const std::string label = Number(y, Decimals(yStep));
-      Text(m_Canvas, label, { m_Area.x - 8 - TextSize(label, 0.45).width, py + 5 }, 0.45);
-    }
-    Text(m_Canvas, xLabel, { m_Area.x + m_Area.width / 2 - TextSize(xLabel).width / 2, m_Canvas.rows - 18 });
-    // The y label, rotated.
-    const cv::Size size = TextSize(yLabel);
-    cv::Mat label(size.height + 10, size.width + 4, CV_8UC3, White);
-    Text(label, yLabel, { 2, size.height + 3 });
-    cv::rotate(label, label, cv::ROTATE_90_COUNTERCLOCKWISE);
-    const int top = std::max(0, m_Area.y + m_Area.height / 2 - label.rows / 2);
-    if (top + label.rows <= m_Canvas.rows && label.cols + 14 <= m_Area.x)
-    {
-      label.copyTo(m_Canvas(cv::Rect(14, top, label.cols, label.rows)));
-    }
-  }
-
-  cv::Point Map(double x, double y) const
-  {
-    const double u = (x - m_X0) / (m_X1 - m_X0);
-    const double v = (y - m_Y0) / (m_Y1 - m_Y0);
-    return { m_Area.x + static_cast<int>(std::lround(u * m_Area.width)),
-             m_Area.y + m_Area.height - static_cast<int>(std::lround(v * m_Area.height)) };
-  }
-
-  void Band(double xa, double xb, const cv::Scalar & color)
-  {
-    const int a = std::clamp(Map(xa, m_Y0).x, m_Area.x, m_Area.x + m_Area.width);
-    const int b = std::clamp(Map(xb, m_Y0).x, m_Area.x, m_Area.x + m_Area.width);
-    if (b > a)
-    {
-      cv::Mat roi = m_Canvas(cv::Rect(a, m_Area.y, b - a, m_Area.height));
-      cv::Mat tint(roi.size(), roi.type(), color);
-      cv::addWeighted(roi, 0.4, tint, 0.6, 0.0, roi);
-    }
-  }
-
-  void Line(const std::vector<double> & x, const std::vector<double> & y, const cv::Scalar & color,
-            const std::string & legend, int thickness = 2)
-  {
-    std::vector<cv::Point> points;
-    for (std::size_t i = 0; i < std::min(x.size(), y.size()); ++i)
-    {
-      if (std::isfinite(x[i]) && std::isfinite(y[i]) && x[i] >= m_X0 && x[i] <= m_X1)
-      {
-        points.push_back(Map(x[i], std::clamp(y[i], m_Y0, m_Y1)));
-      }
-    }
-    if (points.size() >= 2)
-    {
-      cv::polylines(m_Canvas, points, false, color, thickness, cv::LINE_AA);
-    }
-    else if (points.size() == 1)
-    {
-      cv::circle(m_Canvas, points.front(), 3, color, cv::FILLED, cv::LINE_AA);
-    }
-    if (!legend.empty())
-    {
-      m_Legend.emplace_back(legend, color);
-    }
-  }
-
-  void VerticalLine(double x, const cv::Scalar & color, const std::string & label)
-  {
-    const int px = Map(x, m_Y0).x;
-    for (int y = m_Area.y; y < m_Area.y + m_Area.height; y += 12)
-    {
-      cv::line(m_Canvas, { px, y }, { px, std::min(y + 6, m_Area.y + m_Area.height) }, color, 2, cv::LINE_AA);
-    }
-    if (!label.empty())
-    {
-      const int width = TextSize(label, 0.55, 2).width;
-      const int left = px + 8 + width < m_Area.x + m_Area.width ? px + 8 : px - 8 - width;
-      Text(m_Canvas, label, { left, m_Area.y + 22 }, 0.55, color, 2);
-    }
-  }
-
-  void Marker(double x, double y, const cv::Scalar & color)
-  {
-    cv::circle(m_Canvas, Map(x, std::clamp(y, m_Y0, m_Y1)), 6, color, 2, cv::LINE_AA);
-  }
-
-  cv::Mat Finish()
-  {
-    cv::rectangle(m_Canvas, m_Area, Black, 1);
-    int y = m_Area.y + 12;
-    int width = 0;
-    for (const auto & entry : m_Legend)
-    {
-      width = std::max(width, TextSize(entry.first, 0.5).width);
-    }
-    const int x = m_Area.x + m_Area.width - width - 60;
-    if (!m_Legend.empty())
-    {
-      cv::rectangle(m_Canvas, cv::Rect(x - 8, y - 4, width + 64, 24 * static_cast<int>(m_Legend.size()) + 6), White,
-                    cv::FILLED);
-      cv::rectangle(m_Canvas, cv::Rect(x - 8, y - 4, width + 64, 24 * static_cast<int>(m_Legend.size()) + 6), Gray, 1);
-    }
-    for (const auto & [label, color] : m_Legend)
-    {
-      cv::line(m_Canvas, { x, y + 9 }, { x + 36, y + 9 }, color, 3, cv::LINE_AA);
-      Text(m_Canvas, label, { x + 44, y + 14 });
-      y += 24;
-    }
-    return m_Canvas;
-  }
-
-private:
-  cv::Mat m_Canvas;
-  cv::Rect m_Area;
-  double m_X0, m_X1, m_Y0, m_Y1;
-  std::vector<std::pair<std::string, cv::Scalar>> m_Legend;
-};
+using namespace uraft::plot;
 
 double Maximum(const std::vector<double> & a, const std::vector<double> & b = {})
 {
@@ -237,13 +51,14 @@ cv::Mat TimePlot(const std::string & title, const std::vector<double> & times, c
 {
   // Headroom above the curves for the two-entry legend in the top right corner.
   const double top = std::max(1e-3, 1.3 * Maximum(before, after));
-  Plot plot(title, "time (s)", "displacement (mm)", 0.0, times.empty() ? 1.0 : std::max(times.back(), 1e-3), 0.0, top);
-  plot.Line(times, before, Orange, "before compensation");
+  Chart chart(title, { "time (s)", 0.0, times.empty() ? 1.0 : std::max(times.back(), 1e-3) },
+              { "displacement (mm)", 0.0, top });
+  chart.Line(times, before, Orange, "before compensation");
   if (!after.empty())
   {
-    plot.Line(times, after, Blue, "after compensation (residual)");
+    chart.Line(times, after, Blue, "after compensation (residual)");
   }
-  return plot.Finish();
+  return chart.Finish();
 }
 
 cv::Mat SpectrumPlot(const CompensationResult & result, const CompensationParameters & parameters)
@@ -261,16 +76,17 @@ cv::Mat SpectrumPlot(const CompensationResult & result, const CompensationParame
       amplitudes.push_back(spectrum.amplitude[k]);
     }
   }
-  Plot plot("Spectrum of the respiratory signal", "rate (breaths/min)", "amplitude (mm)", 0.0, right, 0.0,
-            std::max(1e-4, 1.1 * Maximum(amplitudes)));
-  plot.Band(60.0 * spectrum.bandLow, 60.0 * spectrum.bandHigh, BandColor);
-  plot.Line(rates, amplitudes, Blue, "amplitude");
+  Chart chart("Spectrum of the respiratory signal", { "rate (breaths/min)", 0.0, right },
+              { "amplitude (mm)", 0.0, std::max(1e-4, 1.1 * Maximum(amplitudes)) });
+  chart.Band(60.0 * spectrum.bandLow, 60.0 * spectrum.bandHigh, BandColour);
+  chart.Line(rates, amplitudes, Blue, "amplitude");
   if (spectrum.peakFound)
   {
-    plot.VerticalLine(60.0 * spectrum.peakFrequency, Red, "peak " + Number(60.0 * spectrum.peakFrequency, 1) + " breaths/min");
-    plot.Marker(60.0 * spectrum.peakFrequency, spectrum.peakAmplitude, Red);
+    chart.VerticalLine(60.0 * spectrum.peakFrequency, Red,
+                       "peak " + Number(60.0 * spectrum.peakFrequency, 1) + " breaths/min");
+    chart.Ring(60.0 * spectrum.peakFrequency, spectrum.peakAmplitude, Red);
   }
-  return plot.Finish();
+  return chart.Finish();
 }
 
 /** Display size of a grid at `pixels` for its larger physical side, keeping the physical aspect ratio. */
@@ -399,7 +215,7 @@ cv::Mat FramesPanel(const ImageSequence & sequence, const CompensationResult & r
     Text(canvas, text, { left, y }, 0.5);
     y += 24;
   };
-  line("method: " + ToString(parameters.method));
+  line("method: " + RegistrationMethodLabel(parameters.method));
   line("frames: " + std::to_string(sequence.frames.size()) + " at " + Number(result.frameRate, 2) + " /s");
   line("mean displacement before: " + Number(result.reduction.before, 3) + " mm");
   if (!result.meanDisplacementAfter.empty())
@@ -460,25 +276,15 @@ cv::Mat FrequencyMap(const CompensationResult & result, const CompensationParame
   cv::resize(bar, bar, { barWidth, tile.height }, 0.0, 0.0, cv::INTER_NEAREST);
   bar.copyTo(canvas(cv::Rect(barX, top, barWidth, tile.height)));
   cv::rectangle(canvas, cv::Rect(barX - 1, top - 1, barWidth + 2, tile.height + 2), Gray, 1);
-  const double step = NiceStep(high - low, 6);
-  for (double rate = std::ceil(low / step) * step; rate <= high + 1e-9; rate += step)
+  const Ticks ticks = RoundTicks(low, high, 6);
+  for (const double rate : ticks.values)
   {
     const int y = top + static_cast<int>(std::lround((high - rate) / (high - low) * (tile.height - 1)));
     cv::line(canvas, { barX + barWidth, y }, { barX + barWidth + 6, y }, Black, 1);
-    Text(canvas, Number(rate, Decimals(step)), { barX + barWidth + 10, y + 5 }, 0.45);
+    Text(canvas, Number(rate, ticks.decimals), { barX + barWidth + 10, y + 5 }, 0.45);
   }
   Text(canvas, "breaths/min", { barX - 10, top + tile.height + 30 }, 0.45);
   return canvas;
-}
-
-void Save(const cv::Mat & image, const std::filesystem::path & path)
-{
-  AtomicOutput output(path);
-  if (!cv::imwrite(output.TemporaryPath().string(), image))
-  {
-    throw std::runtime_error("cannot write " + path.string());
-  }
-  output.Commit();
 }
 
 } // namespace
@@ -502,13 +308,13 @@ void WriteReport(const ImageSequence & sequence, const CompensationResult & resu
   const std::vector<double> times = RelativeTimes(sequence.timestamps);
   std::ostringstream point;
   point << std::fixed << std::setprecision(1) << "(" << result.trackPoint[0] << ", " << result.trackPoint[1] << ") mm";
-  Save(TimePlot("Displacement of the tracked point " + point.str(), times, result.trackedBefore, result.trackedAfter),
-       folder / names[0]);
-  Save(TimePlot("Mean displacement of each frame", times, result.meanDisplacementBefore, result.meanDisplacementAfter),
-       folder / names[1]);
-  Save(SpectrumPlot(result, parameters), folder / names[2]);
-  Save(FrequencyMap(result, parameters), folder / names[3]);
-  Save(FramesPanel(sequence, result, parameters), folder / names[4]);
+  WritePNG(TimePlot("Displacement of the tracked point " + point.str(), times, result.trackedBefore, result.trackedAfter),
+           folder / names[0]);
+  WritePNG(TimePlot("Mean displacement of each frame", times, result.meanDisplacementBefore, result.meanDisplacementAfter),
+           folder / names[1]);
+  WritePNG(SpectrumPlot(result, parameters), folder / names[2]);
+  WritePNG(FrequencyMap(result, parameters), folder / names[3]);
+  WritePNG(FramesPanel(sequence, result, parameters), folder / names[4]);
 }
 
 } // namespace uraft::report

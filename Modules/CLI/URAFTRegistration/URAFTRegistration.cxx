@@ -4,18 +4,14 @@
 #include "URAFTRegistrationXMLDescription.h"
 
 #include "uraftCommandLine.h"
-#include "uraftDemonsRegistration.h"
 #include "uraftFrameWarp.h"
 #include "uraftImageIO.h"
 #include "uraftImageSimilarity.h"
 #include "uraftProgressReporter.h"
+#include "uraftRegistrationMethodArguments.h"
 #include "uraftRegistrationMetrics.h"
-#include "uraftURAFTSettingsArguments.h"
 
-#include "itkURAFTImageRegistrationFilter.h"
 #include "itkMultiThreaderBase.h"
-
-#include <stdexcept>
 
 namespace
 {
@@ -33,40 +29,6 @@ itk::CStyleCommand::Pointer ProgressCommand(cli::ProgressReporter & progress)
     static_cast<cli::ProgressReporter *>(reporter)->Progress(0.05 + 0.85 * fraction);
   });
   return command;
-}
-
-DisplacementFieldType::Pointer RegisterWithURAFT(const cli::Arguments & a, const ImageType * fixed,
-                                                 const ImageType * moving, itk::Command * observer)
-{
-  auto filter = itk::URAFTImageRegistrationFilter<ImageType, ImageType, DisplacementFieldType>::New();
-  filter->SetFixedImage(fixed);
-  filter->SetMovingImage(moving);
-  filter->SetSettings(cli::ReadURAFTSettings(a));
-  filter->AddObserver(itk::ProgressEvent(), observer);
-  filter->Update();
-  DisplacementFieldType::Pointer field = filter->GetOutput();
-  field->DisconnectPipeline();
-  return field;
-}
-
-DisplacementFieldType::Pointer Register(const cli::Arguments & a, const ImageType * fixed, const ImageType * moving,
-                                        cli::ProgressReporter & progress)
-{
-  const std::string method = a.GetString("registrationMethod");
-  const auto observer = ProgressCommand(progress);
-  if (method == "uraft")
-  {
-    return RegisterWithURAFT(a, fixed, moving, observer);
-  }
-  DemonsParameters p;
-  p.variant = DemonsVariantFromString(method);
-  if (a.GetInt("iterations") > 0)
-  {
-    p.iterations.assign(p.iterations.size(), static_cast<unsigned int>(a.GetInt("iterations")));
-  }
-  p.fieldSmoothingSigma = a.GetDouble("fieldSmoothingSigma");
-  p.speckleSmoothingSigma = a.GetDouble("speckleSmoothingSigma");
-  return RegisterWithDemons(fixed, moving, p, observer);
 }
 
 } // namespace
@@ -87,7 +49,9 @@ int main(int argc, char * argv[])
     const ImageType::Pointer moving = WithFinitePixels(ReadImage(a.GetString("movingVolume")));
     progress.Progress(0.05);
 
-    const DisplacementFieldType::Pointer field = Register(a, fixed, moving, progress);
+    const auto method = CreateRegistrationMethod(a.GetString("registrationMethod"), cli::ReadRegistrationMethodSettings(a));
+    method->SetProgressObserver(ProgressCommand(progress));
+    const DisplacementFieldType::Pointer field = method->Register(fixed, moving, nullptr);
     const ImageType::Pointer warped = WarpFrame(moving, field);
     progress.Progress(0.9);
 

@@ -72,13 +72,16 @@
     <string-enumeration>
       <name>registrationMethod</name>
       <label>Method</label>
-      <description><![CDATA[uraft: the U-RAFT network (the shipped model unless --model is given); demons: Thirion's demons; symmetricDemons: demons with symmetric forces; diffeomorphicDemons: diffeomorphic demons. The demons variants run on a 3-level pyramid after histogram matching and a light Gaussian smoothing of the speckle.]]></description>
+      <description><![CDATA[uraft: the U-RAFT network (the shipped model, or --model); demons, symmetricDemons, diffeomorphicDemons: ITK's demons with Thirion, symmetric or diffeomorphic forces; dis and farneback: OpenCV's optical flows; elastix: an elastix B-spline registration, where elastix is installed.]]></description>
       <longflag>registrationMethod</longflag>
       <default>uraft</default>
       <element>uraft</element>
       <element>demons</element>
       <element>symmetricDemons</element>
       <element>diffeomorphicDemons</element>
+      <element>dis</element>
+      <element>farneback</element>
+      <element>elastix</element>
     </string-enumeration>
     <file fileExtensions=".pt">
       <name>model</name>
@@ -109,11 +112,10 @@
     <string-enumeration>
       <name>fieldRefinement</name>
       <label>Field refinement</label>
-      <description><![CDATA[uraft: how the network's field, estimated at 1/8 resolution, is refined at full resolution. dis (the default) runs OpenCV's dense inverse search started from the network's field, variational runs OpenCV's variational refinement coarse to fine, and none keeps the network's field as it is.]]></description>
+      <description><![CDATA[uraft: how the network's field, estimated at 1/8 resolution, is refined at full resolution. dis (the default) runs OpenCV's dense inverse search started from the network's field; none keeps the network's field as it is.]]></description>
       <longflag>fieldRefinement</longflag>
       <default>dis</default>
       <element>dis</element>
-      <element>variational</element>
       <element>none</element>
     </string-enumeration>
     <string-enumeration>
@@ -182,7 +184,7 @@
     <integer>
       <name>residualPasses</name>
       <label>Residual passes</label>
-      <description><![CDATA[uraft: passes of the network on what its field leaves: the moving image is warped by the field so far, and the network, seeing both images at twice their resolution, registers the rest, which is composed with the field. -1 (the default) is two with --fieldRefinement none and none with a refinement.]]></description>
+      <description><![CDATA[uraft: passes of the network on what its field leaves: the moving image is warped by the field so far, and the network, seeing both images at twice their resolution, registers the rest, which is composed with the field. -1 (the default) is two with --fieldRefinement none and none with a refinement: the passes make the network's own field more accurate, at one network run each, where no refinement follows.]]></description>
       <longflag>residualPasses</longflag>
       <default>-1</default>
       <constraints>

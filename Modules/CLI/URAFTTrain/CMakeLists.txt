@@ -1,4 +1,4 @@
 # Command-line module: unsupervised training of the U-RAFT network.
 uraft_add_cli_module(URAFTTrain
   SOURCES URAFTTrainingPlot.cxx
-  LIBRARIES URAFTTraining URAFTNetwork URAFTCommon opencv_core opencv_imgproc opencv_imgcodecs)
+  LIBRARIES URAFTTraining URAFTNetwork URAFTCommon URAFTPlotting)

@@ -148,7 +148,7 @@ TrainingOptions Options(const cli::Arguments & a)
   options.loss.cyclic = a.GetBool("cyclicLoss");
   options.perturbedStartFraction = a.GetDouble("perturbedStartFraction");
   options.perturbedStartAmplitude = a.GetDouble("perturbedStartAmplitude");
-  options.featureMatchingWeight = a.GetDouble("featureMatchingWeight");
+  options.experimental.featureMatchingWeight = a.GetDouble("featureMatchingWeight");
   options.warpFlowWeight = a.GetDouble("warpFlowWeight");
   options.warpPairAmplitude = a.GetDouble("warpPairAmplitude");
   options.warpPairMinimumAmplitude = a.GetDouble("warpPairMinimumAmplitude");

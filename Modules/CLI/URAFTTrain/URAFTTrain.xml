@@ -172,14 +172,6 @@
       <constraints><minimum>0</minimum><maximum>64</maximum></constraints>
     </double>
     <double>
-      <name>featureMatchingWeight</name>
-      <label>Feature-matching weight</label>
-      <longflag>featureMatchingWeight</longflag>
-      <description><![CDATA[Weight of a contrastive term on warp pairs that trains the encoder's feature correlation to peak at the known match. 0 disables it.]]></description>
-      <default>0</default>
-      <constraints><minimum>0</minimum><maximum>100</maximum></constraints>
-    </double>
-    <double>
       <name>warpFlowWeight</name>
       <label>Warp-pair flow weight</label>
       <longflag>warpFlowWeight</longflag>
@@ -291,6 +283,18 @@
       <channel>output</channel>
       <description><![CDATA[PNG of the loss and the validation end-point error over the steps of --log]]></description>
     </file>
+  </parameters>
+  <parameters advanced="true">
+    <label>Experimental</label>
+    <description><![CDATA[Terms kept for the runs that used them (Docs/Training.md); they are not part of the current recipe.]]></description>
+    <double>
+      <name>featureMatchingWeight</name>
+      <label>Feature-matching weight</label>
+      <longflag>featureMatchingWeight</longflag>
+      <description><![CDATA[Weight of a contrastive term on warp pairs that trains the encoder's feature correlation to peak at the known match. 0 disables it.]]></description>
+      <default>0</default>
+      <constraints><minimum>0</minimum><maximum>100</maximum></constraints>
+    </double>
   </parameters>
   <parameters>
     <label>Results</label>

@@ -132,6 +132,17 @@ std::map<std::string, double> ReturnParameters(const fs::path & file)
   return values;
 }
 
+TEST_F(RegistrationCLI, EveryMethodOfTheRegistryCanBeChosen)
+{
+  // OpenCV's DIS, one of the methods the benchmark compares, from the same registry as the network and the demons.
+  const Result r = Run({ "--fixedVolume", In("fixed.mha"), "--movingVolume", In("moving.mha"),
+                         "--outputDisplacementFieldVolume", In("dis.mha"), "--registrationMethod", "dis" });
+  ASSERT_EQ(r.exitCode, 0) << r.err;
+  const auto field = ReadDisplacementField(m_Folder / "dis.mha");
+  ASSERT_TRUE(SameGrid(field, m_Fixed));
+  EXPECT_LT(MeanEndPointError(field, m_Truth, Inner()), 0.4 * MeanDisplacementMagnitude(m_Truth, Inner()));
+}
+
 TEST_F(RegistrationCLI, FieldAlignsImagesInPhysicalSpace)
 {
   const Result r = Run({ "--fixedVolume", In("fixed.mha"), "--movingVolume", In("moving.mha"),
