@@ -26,26 +26,8 @@ namespace
 using namespace uraft;
 using uraft::synthetic::Grid;
 
-struct Case
-{
-  ImageType::Pointer fixed;
-  ImageType::Pointer moving;
-  DisplacementFieldType::Pointer truth;
-};
-
-/** moving: speckle texture; truth: a Gaussian bump of `amplitude` mm; fixed = Warp(moving, truth), so that
- *  fixed(x) = moving(x + u(x)) exactly. */
-Case MakeCase(const Grid & grid, double amplitudeMm = 2.5, double sigmaMm = 7.0)
-{
-  Case c;
-  c.moving = uraft::synthetic::MakeSpeckleImage(grid);
-  const auto centre = uraft::synthetic::Centre(c.moving);
-  const double centreMm[2] = { centre[0] + 2.0 * grid.spacing[0], centre[1] - 3.0 * grid.spacing[1] };
-  const double amplitude[2] = { 0.8 * amplitudeMm, -0.6 * amplitudeMm };
-  c.truth = uraft::synthetic::MakeBumpField(c.moving, centreMm, amplitude, sigmaMm);
-  c.fixed = uraft::synthetic::Warp(c.moving, c.truth);
-  return c;
-}
+using Case = uraft::synthetic::BumpCase;
+using uraft::synthetic::MakeBumpCase;
 
 MetricRegion Inner()
 {
@@ -79,7 +61,7 @@ class DemonsVariants : public ::testing::TestWithParam<DemonsVariant>
 TEST_P(DemonsVariants, RecoverKnownDeformation)
 {
   Grid grid;
-  const Case c = MakeCase(grid);
+  const Case c = MakeBumpCase(grid);
   DemonsParameters p;
   p.variant = GetParam();
   const auto field = RegisterWithDemons(c.fixed, c.moving, p);
@@ -103,7 +85,7 @@ TEST(DemonsRegistration, ToleratesIndependentNoise)
 {
   // Electronic noise that does not move with the tissue, independent in both frames.
   Grid grid;
-  Case c = MakeCase(grid);
+  Case c = MakeBumpCase(grid);
   std::mt19937 random(3);
   std::normal_distribution<float> noise(0.0f, 8.0f);
   for (auto * image : { c.fixed.GetPointer(), c.moving.GetPointer() })
@@ -122,7 +104,7 @@ TEST(DemonsRegistration, NaNPixelsAreBackground)
 {
   // A strip of NaN (outside an ultrasound sector, say) neither spreads into the field nor stops the registration.
   Grid grid;
-  Case c = MakeCase(grid);
+  Case c = MakeBumpCase(grid);
   const auto size = c.fixed->GetLargestPossibleRegion().GetSize();
   for (auto * image : { c.fixed.GetPointer(), c.moving.GetPointer() })
   {
@@ -149,7 +131,7 @@ TEST(DemonsRegistration, FieldIsInMillimetres)
   Grid fine;
   Grid coarse;
   coarse.spacing[0] = coarse.spacing[1] = 1.1;
-  const Case a = MakeCase(fine);
+  const Case a = MakeBumpCase(fine);
   auto fixedCoarse = ImageType::New();
   fixedCoarse->Graft(a.fixed);
   fixedCoarse->SetSpacing(coarse.spacing);
@@ -180,7 +162,7 @@ TEST(DemonsRegistration, RotatedAnisotropicGrid)
   Grid grid;
   grid.degrees = 30.0;
   grid.spacing[1] = 0.35;
-  const Case c = MakeCase(grid);
+  const Case c = MakeBumpCase(grid);
   const auto field = RegisterWithDemons(c.fixed, c.moving);
   ASSERT_TRUE(SameGrid(field, c.fixed));
   const Errors e = Evaluate(c, field, "rotated anisotropic grid");
@@ -191,7 +173,7 @@ TEST(DemonsRegistration, MovingOnAnotherGrid)
 {
   // The moving image comes on a larger, rotated grid of its own and is resampled onto the fixed grid first.
   Grid grid;
-  const Case c = MakeCase(grid);
+  const Case c = MakeBumpCase(grid);
   Grid other = grid;
   other.nx = 190;
   other.ny = 190;
@@ -210,7 +192,7 @@ TEST(DemonsRegistration, MovingOnAnotherGrid)
 TEST(DemonsRegistration, InitialFieldAndProgress)
 {
   Grid grid;
-  const Case c = MakeCase(grid);
+  const Case c = MakeBumpCase(grid);
   DemonsParameters p;
   p.initialField = c.truth;
   p.iterations = { 5, 5 };

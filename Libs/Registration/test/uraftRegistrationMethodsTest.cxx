@@ -14,25 +14,12 @@ namespace
 using namespace uraft;
 using uraft::synthetic::Grid;
 
-struct Case
-{
-  ImageType::Pointer fixed;
-  ImageType::Pointer moving;
-  DisplacementFieldType::Pointer truth;
-};
+using Case = uraft::synthetic::BumpCase;
 
-/** A speckle texture moved by a smooth bump of 2.5 mm (about 8 pixels): fixed(x) = moving(x + u(x)). */
+/** A speckle texture moved by a smooth bump of 2.5 mm (about 8 pixels). */
 Case MakeCase()
 {
-  const Grid grid;
-  Case c;
-  c.moving = uraft::synthetic::MakeSpeckleImage(grid);
-  const auto centre = uraft::synthetic::Centre(c.moving);
-  const double centreMm[2] = { centre[0] + 0.6, centre[1] - 0.9 };
-  const double amplitude[2] = { 2.0, -1.5 };
-  c.truth = uraft::synthetic::MakeBumpField(c.moving, centreMm, amplitude, 7.0);
-  c.fixed = uraft::synthetic::Warp(c.moving, c.truth);
-  return c;
+  return uraft::synthetic::MakeBumpCase(Grid());
 }
 
 MetricRegion Inner()

@@ -124,6 +124,28 @@ inline itk::Point<double, 2> Centre(const itk::ImageBase<2> * grid)
   return p;
 }
 
+/** A registration case with an exact answer: fixed(x) = moving(x + truth(x)). */
+struct BumpCase
+{
+  ImageType::Pointer fixed;
+  ImageType::Pointer moving;
+  DisplacementFieldType::Pointer truth;
+};
+
+/** moving: speckle texture; truth: a Gaussian bump of `amplitudeMm` (0.8 of it along x, -0.6 along y) near the
+ *  centre; fixed = Warp(moving, truth). */
+inline BumpCase MakeBumpCase(const Grid & grid, double amplitudeMm = 2.5, double sigmaMm = 7.0)
+{
+  BumpCase c;
+  c.moving = MakeSpeckleImage(grid);
+  const auto centre = Centre(c.moving);
+  const double centreMm[2] = { centre[0] + 2.0 * grid.spacing[0], centre[1] - 3.0 * grid.spacing[1] };
+  const double amplitude[2] = { 0.8 * amplitudeMm, -0.6 * amplitudeMm };
+  c.truth = MakeBumpField(c.moving, centreMm, amplitude, sigmaMm);
+  c.fixed = Warp(c.moving, c.truth);
+  return c;
+}
+
 } // namespace uraft::synthetic
 
 #endif

@@ -1,9 +1,8 @@
 #include "uraftRegistrationMethodArguments.h"
 
-#include <gtest/gtest.h>
+#include "uraftModuleBlockExpectations.h"
 
-#include <fstream>
-#include <sstream>
+#include <gtest/gtest.h>
 
 using namespace uraft;
 using namespace uraft::cli;
@@ -11,46 +10,23 @@ using namespace uraft::cli;
 namespace
 {
 
-const char * const MethodChoosingModules[] = {
+const std::vector<std::string> MethodChoosingModules{
   "Modules/CLI/URAFTRegistration/URAFTRegistration.xml",
   "Modules/CLI/RespiratoryMotionCompensation/RespiratoryMotionCompensation.xml"
 };
-
-ModuleDescription Description(const std::string & relativePath)
-{
-  std::ifstream file(std::string(URAFT_SOURCE_DIR) + "/" + relativePath);
-  std::ostringstream xml;
-  xml << file.rdbuf();
-  return ModuleDescription::Parse(xml.str());
-}
 
 Arguments Parse(const std::vector<std::string> & args)
 {
   std::vector<std::string> flagged{ "--fixedVolume", "a.mha", "--movingVolume", "b.mha" };
   flagged.insert(flagged.end(), args.begin(), args.end());
-  return ParseArguments(Description(MethodChoosingModules[0]), flagged);
+  return ParseArguments(DescriptionOf(MethodChoosingModules[0]), flagged);
 }
 
 } // namespace
 
 TEST(RegistrationMethodArguments, EveryModuleChoosingAMethodDeclaresTheSameBlock)
 {
-  const ModuleDescription reference = Description(MethodChoosingModules[0]);
-  for (const char * module : MethodChoosingModules)
-  {
-    const ModuleDescription description = Description(module);
-    for (const std::string_view name : RegistrationMethodParameters)
-    {
-      const ParameterDescription * parameter = description.Find(name);
-      ASSERT_NE(parameter, nullptr) << module << " does not declare " << name;
-      const ParameterDescription * expected = reference.Find(name);
-      EXPECT_EQ(parameter->tag, expected->tag) << module << ": " << name;
-      EXPECT_EQ(parameter->elements, expected->elements) << module << ": " << name;
-      EXPECT_EQ(parameter->minimum, expected->minimum) << module << ": " << name;
-      EXPECT_EQ(parameter->maximum, expected->maximum) << module << ": " << name;
-      EXPECT_EQ(parameter->defaultValue, expected->defaultValue) << module << ": " << name;
-    }
-  }
+  ExpectSameBlock(MethodChoosingModules, RegistrationMethodParameters);
 }
 
 TEST(RegistrationMethodArguments, TheModulesOfferEveryMethodOfTheRegistry)
@@ -60,7 +36,7 @@ TEST(RegistrationMethodArguments, TheModulesOfferEveryMethodOfTheRegistry)
   {
     keys.push_back(method.key);
   }
-  const ModuleDescription description = Description(MethodChoosingModules[0]);
+  const ModuleDescription description = DescriptionOf(MethodChoosingModules[0]);
   const ParameterDescription * method = description.Find("registrationMethod");
   ASSERT_NE(method, nullptr);
   EXPECT_EQ(method->elements, keys);

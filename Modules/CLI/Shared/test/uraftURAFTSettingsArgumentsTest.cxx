@@ -1,9 +1,8 @@
 #include "uraftURAFTSettingsArguments.h"
 
-#include <gtest/gtest.h>
+#include "uraftModuleBlockExpectations.h"
 
-#include <fstream>
-#include <sstream>
+#include <gtest/gtest.h>
 
 using namespace uraft;
 using namespace uraft::cli;
@@ -11,21 +10,14 @@ using namespace uraft::cli;
 namespace
 {
 
-const char * const RegisteringModules[] = { "Modules/CLI/URAFTRegistration/URAFTRegistration.xml",
-                                            "Modules/CLI/RespiratoryMotionCompensation/RespiratoryMotionCompensation.xml",
-                                            "Testing/Benchmark/URAFTBenchmark.xml" };
-
-ModuleDescription Description(const std::string & relativePath)
-{
-  std::ifstream file(std::string(URAFT_SOURCE_DIR) + "/" + relativePath);
-  std::ostringstream xml;
-  xml << file.rdbuf();
-  return ModuleDescription::Parse(xml.str());
-}
+const std::vector<std::string> RegisteringModules{
+  "Modules/CLI/URAFTRegistration/URAFTRegistration.xml",
+  "Modules/CLI/RespiratoryMotionCompensation/RespiratoryMotionCompensation.xml", "Testing/Benchmark/URAFTBenchmark.xml"
+};
 
 Arguments Parse(const std::vector<std::string> & args)
 {
-  const ModuleDescription description = Description(RegisteringModules[0]);
+  const ModuleDescription description = DescriptionOf(RegisteringModules[0]);
   std::vector<std::string> flagged{ "--fixedVolume", "a.mha", "--movingVolume", "b.mha" };
   flagged.insert(flagged.end(), args.begin(), args.end());
   return ParseArguments(description, flagged);
@@ -35,29 +27,10 @@ Arguments Parse(const std::vector<std::string> & args)
 
 TEST(URAFTSettingsArguments, EveryRegisteringModuleDeclaresTheSameBlock)
 {
-  const ModuleDescription reference = Description(RegisteringModules[0]);
-  for (const char * module : RegisteringModules)
-  {
-    const ModuleDescription description = Description(module);
-    for (const std::string_view name : URAFTSettingsParameters)
-    {
-      const ParameterDescription * parameter = description.Find(name);
-      ASSERT_NE(parameter, nullptr) << module << " does not declare " << name;
-      const ParameterDescription * expected = reference.Find(name);
-      EXPECT_EQ(parameter->tag, expected->tag) << module << ": " << name;
-      EXPECT_EQ(parameter->longflag, expected->longflag) << module << ": " << name;
-      EXPECT_EQ(parameter->elements, expected->elements) << module << ": " << name;
-      EXPECT_EQ(parameter->minimum, expected->minimum) << module << ": " << name;
-      EXPECT_EQ(parameter->maximum, expected->maximum) << module << ": " << name;
-      // The benchmark measures on two threads by default, and its model is uraftSmall's.
-      const bool benchmarkOwnDefault = std::string(module).find("Benchmark") != std::string::npos &&
-                                       (name == "threads" || name == "model");
-      if (!benchmarkOwnDefault)
-      {
-        EXPECT_EQ(parameter->defaultValue, expected->defaultValue) << module << ": " << name;
-      }
-    }
-  }
+  // The benchmark measures on two threads by default, and its model is uraftSmall's.
+  ExpectSameBlock(RegisteringModules, URAFTSettingsParameters, [](const std::string & module, std::string_view name) {
+    return module.find("Benchmark") != std::string::npos && (name == "threads" || name == "model");
+  });
 }
 
 TEST(URAFTSettingsArguments, DefaultsAreTheSettingsDefaults)
