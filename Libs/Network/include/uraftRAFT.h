@@ -37,14 +37,12 @@ public:
   explicit RAFTImpl(const RAFTConfiguration & configuration);
 
   /** Runs `iterations` refinement steps. `initialFlow` (N, 2, H, W, pixels) warm-starts the estimate.
-   *  With keepAllIterations the flow of every step is returned (training), otherwise only the last.
-   *  A positive convergenceTolerance stops early once the mean update falls below it (in pixels). */
+   *  With keepAllIterations the flow of every step is returned (training), otherwise only the last. */
   RAFTPrediction forward(const torch::Tensor & fixed,
                          const torch::Tensor & moving,
                          int iterations,
                          const torch::Tensor & initialFlow = {},
-                         bool keepAllIterations = true,
-                         double convergenceTolerance = 0.0);
+                         bool keepAllIterations = true);
 
   FixedImageEncoding EncodeFixed(const torch::Tensor & fixed);
   torch::Tensor EncodeMoving(const torch::Tensor & moving);
@@ -52,8 +50,7 @@ public:
                         const torch::Tensor & movingFeatures,
                         int iterations,
                         const torch::Tensor & initialFlow,
-                        bool keepAllIterations,
-                        double convergenceTolerance);
+                        bool keepAllIterations);
 
   /** How Refine computes the correlation: the all-pairs volume, on demand, or (Auto, the default) on demand for
    *  feature maps from AutoOnDemandFeaturePixels on. A runtime choice, not stored in model files. */

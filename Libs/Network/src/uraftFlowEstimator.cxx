@@ -333,7 +333,7 @@ FlowEstimator::EstimateOnce(const torch::Tensor & moving, const torch::Tensor & 
   auto movingFeatures = m_Model.network->EncodeMoving(movingBatch).to(torch::kFloat);
   const int iterations = EffectiveIterations();
   auto prediction = m_Model.network->Refine(
-    m_Reference, movingFeatures, iterations, PrepareFlow(initialFlow), /*keepAllIterations=*/false, /*convergenceTolerance=*/0.0);
+    m_Reference, movingFeatures, iterations, PrepareFlow(initialFlow), /*keepAllIterations=*/false);
   m_LastIterations = prediction.iterationsRun;
   auto padded = prediction.flows.back().to(torch::kFloat);
   if (m_ZeroMotionCalibration)
@@ -342,7 +342,7 @@ FlowEstimator::EstimateOnce(const torch::Tensor & moving, const torch::Tensor & 
     {
       // The fixed features double as the moving features of the still pair (one encoder encodes both).
       m_ZeroMotionResponse =
-        m_Model.network->Refine(m_Reference, m_Reference.features, iterations, {}, false, 0.0)
+        m_Model.network->Refine(m_Reference, m_Reference.features, iterations, {}, false)
           .flows.back()
           .to(torch::kFloat);
       m_ZeroMotionIterations = iterations;

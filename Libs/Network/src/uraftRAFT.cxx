@@ -47,12 +47,11 @@ RAFTImpl::forward(const torch::Tensor & fixed,
                   const torch::Tensor & moving,
                   int iterations,
                   const torch::Tensor & initialFlow,
-                  bool keepAllIterations,
-                  double convergenceTolerance)
+                  bool keepAllIterations)
 {
   TORCH_CHECK(fixed.dim() == 4 && fixed.sizes() == moving.sizes(), "fixed and moving must be (N, C, H, W) of one size");
   TORCH_CHECK(fixed.size(2) % 8 == 0 && fixed.size(3) % 8 == 0, "image height and width must be multiples of 8");
-  return Refine(EncodeFixed(fixed), EncodeMoving(moving), iterations, initialFlow, keepAllIterations, convergenceTolerance);
+  return Refine(EncodeFixed(fixed), EncodeMoving(moving), iterations, initialFlow, keepAllIterations);
 }
 
 RAFTPrediction
@@ -60,8 +59,7 @@ RAFTImpl::Refine(const FixedImageEncoding & fixed,
                  const torch::Tensor & movingFeatures,
                  int iterations,
                  const torch::Tensor & initialFlow,
-                 bool keepAllIterations,
-                 double convergenceTolerance)
+                 bool keepAllIterations)
 {
   TORCH_CHECK(iterations > 0, "at least one refinement iteration is needed");
   const auto batch = fixed.features.size(0);
@@ -92,16 +90,9 @@ RAFTImpl::Refine(const FixedImageEncoding & fixed,
     hidden = step.hidden;
     flow = flow + step.flowDelta;
     ++prediction.iterationsRun;
-    const bool last = iteration + 1 == iterations;
-    const bool converged =
-      convergenceTolerance > 0.0 && step.flowDelta.abs().mean().item<double>() * 8.0 < convergenceTolerance;
-    if (keepAllIterations || last || converged)
+    if (keepAllIterations || iteration + 1 == iterations)
     {
       prediction.flows.push_back(Upsample(flow, step.upsampleMask));
-    }
-    if (converged)
-    {
-      break;
     }
   }
   prediction.lowResolutionFlow = flow;

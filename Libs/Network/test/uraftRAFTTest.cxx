@@ -38,16 +38,19 @@ TEST(RAFT, RejectsSizesThatAreNotMultiplesOfEight)
   EXPECT_THROW(model(torch::randn({ 1, 1, 60, 64 }), torch::randn({ 1, 1, 60, 64 }), 1), c10::Error);
 }
 
-TEST(RAFT, ConvergenceToleranceStopsEarlyAndKeepsTheLastFlow)
+TEST(RAFT, RunsEveryIterationAndKeepsTheLastFlowUnlessAskedForAll)
 {
   torch::manual_seed(0);
   RAFT model(RAFTConfiguration::For(RAFTVariant::Small));
   model->eval();
   torch::NoGradGuard noGrad;
   auto image = torch::randn({ 1, 1, 64, 64 });
-  auto prediction = model->forward(image, image, 20, {}, false, /*convergenceTolerance=*/1e9);
-  EXPECT_EQ(prediction.iterationsRun, 1);
-  EXPECT_EQ(prediction.flows.size(), 1u);
+  auto last = model->forward(image, image, 3, {}, false);
+  EXPECT_EQ(last.iterationsRun, 3);
+  EXPECT_EQ(last.flows.size(), 1u);
+  auto all = model->forward(image, image, 3, {}, true);
+  EXPECT_EQ(all.flows.size(), 3u);
+  EXPECT_TRUE(torch::allclose(all.flows.back(), last.flows.back(), 1e-5, 1e-5));
 }
 
 TEST(RAFT, WarmStartFlowIsTheStartingEstimate)

@@ -84,11 +84,11 @@ DiagnoseModel(Model & model, const std::vector<TrainingSample> & samples, const 
     const auto movingFeatures = model.network->EncodeMoving(moving);
     for (size_t i = 0; i < iterations.size(); ++i)
     {
-      const auto flow = model.network->Refine(encoding, movingFeatures, iterations[i], {}, false, 0.0).flows.back();
+      const auto flow = model.network->Refine(encoding, movingFeatures, iterations[i], {}, false).flows.back();
       byIterations[i] += MeanEndPointError(flow, sample.trueFlow);
     }
     const auto fromTruth =
-      model.network->Refine(encoding, movingFeatures, modelIterations, sample.trueFlow, false, 0.0).flows.back();
+      model.network->Refine(encoding, movingFeatures, modelIterations, sample.trueFlow, false).flows.back();
     result.endPointErrorFromTruth += MeanEndPointError(fromTruth, sample.trueFlow);
 
     const auto measures = MeasureCorrelation(encoding.features, movingFeatures, sample.trueFlow, radius);

@@ -282,7 +282,7 @@ Trainer::AddWarpPairTerms(const torch::Tensor & images, LossValue & value)
     {
       start = start + pair.trueFlow;
     }
-    const auto prediction = m_Model.network->Refine(encoding, movingFeatures, m_Options.iterations, start, true, 0.0);
+    const auto prediction = m_Model.network->Refine(encoding, movingFeatures, m_Options.iterations, start, true);
     const auto error = SequenceFlowError(prediction.flows, pair.trueFlow, m_Options.loss.gamma);
     value.warpFlowError = error.item<double>();
     value.total = value.total + m_Options.warpFlowWeight * error;
