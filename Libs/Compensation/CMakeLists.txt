@@ -2,7 +2,8 @@
 # demons baselines), compensated sequence, residual motion, respiratory spectrum and rate. Logic only (no GUI).
 add_library(URAFTCompensation STATIC
   src/uraftMotionCompensation.cxx
-  src/uraftRespiratorySpectrum.cxx)
+  src/uraftRespiratorySpectrum.cxx
+  src/uraftSlidingRespiration.cxx)
 target_include_directories(URAFTCompensation PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
 target_link_libraries(URAFTCompensation
@@ -15,5 +16,6 @@ if(BUILD_TESTING)
     SOURCES
       test/uraftRespiratorySpectrumTest.cxx
       test/uraftMotionCompensationTest.cxx
+      test/uraftSlidingRespirationTest.cxx
     LIBRARIES URAFTCompensation URAFTSimulation URAFTMetrics URAFTNetwork)
 endif()

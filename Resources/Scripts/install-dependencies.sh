@@ -12,6 +12,7 @@ packages=(
   libjemalloc-dev                 # allocator that keeps LibTorch's freed tensors for reuse
   libopenblas0-openmp             # optimised BLAS for LibTorch's matrix products (the default is the reference BLAS)
   libpugixml-dev                  # module descriptions
+  libopenigtlink-dev              # OpenIGTLink 1.11: live frames from a PLUS server, results to Slicer
   libgtest-dev libgmock-dev libbenchmark-dev
 )
 

@@ -12,7 +12,8 @@ namespace
 
 const std::vector<std::string> MethodChoosingModules{
   "Modules/CLI/URAFTRegistration/URAFTRegistration.xml",
-  "Modules/CLI/RespiratoryMotionCompensation/RespiratoryMotionCompensation.xml"
+  "Modules/CLI/RespiratoryMotionCompensation/RespiratoryMotionCompensation.xml",
+  "Modules/CLI/LiveRespiratoryMotionCompensation/LiveRespiratoryMotionCompensation.xml"
 };
 
 Arguments Parse(const std::vector<std::string> & args)

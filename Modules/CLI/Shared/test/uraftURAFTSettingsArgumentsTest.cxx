@@ -12,7 +12,8 @@ namespace
 
 const std::vector<std::string> RegisteringModules{
   "Modules/CLI/URAFTRegistration/URAFTRegistration.xml",
-  "Modules/CLI/RespiratoryMotionCompensation/RespiratoryMotionCompensation.xml", "Testing/Benchmark/URAFTBenchmark.xml"
+  "Modules/CLI/RespiratoryMotionCompensation/RespiratoryMotionCompensation.xml",
+  "Modules/CLI/LiveRespiratoryMotionCompensation/LiveRespiratoryMotionCompensation.xml", "Testing/Benchmark/URAFTBenchmark.xml"
 };
 
 Arguments Parse(const std::vector<std::string> & args)
