@@ -63,18 +63,41 @@ std::string SpectrumTable(const Spectrum & spectrum)
   return csv.str();
 }
 
+/** A value of the residual, or "-" where the residual was not measured. */
+std::string Measured(const std::vector<double> & values, std::size_t i)
+{
+  std::ostringstream text;
+  text << std::fixed << std::setprecision(3);
+  if (values.empty())
+  {
+    text << '-';
+  }
+  else
+  {
+    text << values[i];
+  }
+  return text.str();
+}
+
 void PrintSummary(const ImageSequence & sequence, const CompensationResult & r)
 {
   std::cout << std::fixed << std::setprecision(3) << "frame  time(s)  before(mm)  after(mm)  point before  point after\n";
   for (std::size_t i = 0; i < sequence.frames.size(); ++i)
   {
     std::cout << std::setw(5) << i << std::setw(9) << sequence.timestamps[i] << std::setw(12)
-              << r.meanDisplacementBefore[i] << std::setw(11)
-              << (r.meanDisplacementAfter.empty() ? 0.0 : r.meanDisplacementAfter[i]) << std::setw(14)
-              << r.trackedBefore[i] << std::setw(13) << (r.trackedAfter.empty() ? 0.0 : r.trackedAfter[i]) << '\n';
+              << r.meanDisplacementBefore[i] << std::setw(11) << Measured(r.meanDisplacementAfter, i) << std::setw(14)
+              << r.trackedBefore[i] << std::setw(13) << Measured(r.trackedAfter, i) << '\n';
   }
-  std::cout << "mean displacement before: " << r.reduction.before << " mm, after: " << r.reduction.after
-            << " mm, reduction: " << std::setprecision(1) << r.reduction.reductionPercent << " %\n";
+  if (r.meanDisplacementAfter.empty())
+  {
+    std::cout << "mean displacement before: " << r.reduction.before
+              << " mm, after: not measured (--skipResidual), reduction: not measured\n";
+  }
+  else
+  {
+    std::cout << "mean displacement before: " << r.reduction.before << " mm, after: " << r.reduction.after
+              << " mm, reduction: " << std::setprecision(1) << r.reduction.reductionPercent << " %\n";
+  }
   if (r.spectrum.peakFound)
   {
     std::cout << std::setprecision(2) << "respiration rate: " << r.respirationRate << " breaths/min ("
@@ -211,8 +234,16 @@ int main(int argc, char * argv[])
     PrintSummary(sequence, result);
 
     a.SetReturnValue("meanDisplacementBefore", result.reduction.before);
-    a.SetReturnValue("meanDisplacementAfter", result.reduction.after);
-    a.SetReturnValue("reductionPercent", result.reduction.reductionPercent);
+    if (parameters.computeResidual)
+    {
+      a.SetReturnValue("meanDisplacementAfter", result.reduction.after);
+      a.SetReturnValue("reductionPercent", result.reduction.reductionPercent);
+    }
+    else
+    {
+      a.SetReturnValue("meanDisplacementAfter", "not measured");
+      a.SetReturnValue("reductionPercent", "not measured");
+    }
     a.SetReturnValue("respirationRate", result.respirationRate);
     a.SetReturnValue("dominantFrequency", result.dominantFrequency);
     progress.Progress(1.0);

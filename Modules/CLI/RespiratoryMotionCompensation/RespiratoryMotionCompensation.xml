@@ -63,13 +63,13 @@
     <double>
       <name>meanDisplacementAfter</name>
       <label>Mean displacement after (mm)</label>
-      <description><![CDATA[The same for the residual motion of the compensated frames.]]></description>
+      <description><![CDATA[The same for the residual motion of the compensated frames; "not measured" with --skipResidual.]]></description>
       <channel>output</channel>
     </double>
     <double>
       <name>reductionPercent</name>
       <label>Reduction (%)</label>
-      <description><![CDATA[100 (1 - after / before).]]></description>
+      <description><![CDATA[100 (1 - after / before); "not measured" with --skipResidual.]]></description>
       <channel>output</channel>
     </double>
     <double>

@@ -333,7 +333,11 @@ TEST_F(RespiratoryMotionCompensationCLI, PlainVolumeWithFrameRateReferenceAndTra
   EXPECT_NEAR(std::stod(Split(table[3])[1]) - std::stod(Split(table[1])[1]), 0.5, 1e-9); // 4 frames/s
   EXPECT_EQ(std::stod(Split(table[6])[2]), 0.0); // the reference frame 5 does not move
   EXPECT_EQ(Split(table[2])[3], "");            // no residual without the residual registration
-  EXPECT_EQ(ReturnParameters(Path("return.txt")).at("reductionPercent"), 0.0);
+  // Not measured, and said so, rather than a reduction of 0 %.
+  const std::string returned = Read(Path("return.txt"));
+  EXPECT_NE(returned.find("meanDisplacementAfter = not measured"), std::string::npos) << returned;
+  EXPECT_NE(returned.find("reductionPercent = not measured"), std::string::npos) << returned;
+  EXPECT_NE(r.out.find("after: not measured (--skipResidual), reduction: not measured"), std::string::npos) << r.out;
 }
 
 TEST_F(RespiratoryMotionCompensationCLI, AnEightBitSequenceIsCompensatedIntoAnEightBitOne)
