@@ -7,6 +7,7 @@ find_package(Threads REQUIRED)
 
 add_library(URAFTLive STATIC
   src/uraftIGTLFrameReceiver.cxx
+  src/uraftIGTLListeningSocket.cxx
   src/uraftIGTLMessages.cxx
   src/uraftIGTLResultServer.cxx)
 target_include_directories(URAFTLive PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)

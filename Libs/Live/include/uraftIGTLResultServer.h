@@ -1,8 +1,10 @@
 #ifndef uraftIGTLResultServer_h
 #define uraftIGTLResultServer_h
 
+#include "uraftIGTLListeningSocket.h"
+
+#include <igtlClientSocket.h>
 #include <igtlMessageBase.h>
-#include <igtlServerSocket.h>
 
 #include <atomic>
 #include <cstddef>
@@ -33,7 +35,7 @@ public:
 private:
   void Accept();
 
-  igtl::ServerSocket::Pointer m_Server;
+  ListeningSocket::Pointer m_Server;
   int m_Port = 0;
   mutable std::mutex m_Lock;
   std::vector<igtl::ClientSocket::Pointer> m_Consumers;

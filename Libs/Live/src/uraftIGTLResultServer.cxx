@@ -8,10 +8,10 @@ namespace uraft::live
 {
 
 ResultServer::ResultServer(int port)
-  : m_Server(igtl::ServerSocket::New())
+  : m_Server(ListeningSocket::New())
 {
   std::signal(SIGPIPE, SIG_IGN); // a consumer's closed socket gives EPIPE instead
-  if (m_Server->CreateServer(port) != 0)
+  if (m_Server->Listen(port) != 0)
   {
     throw std::runtime_error("cannot serve on port " + std::to_string(port) + " (in use?)");
   }

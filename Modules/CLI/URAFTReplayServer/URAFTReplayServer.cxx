@@ -4,10 +4,9 @@
 #include "URAFTReplayServerXMLDescription.h"
 
 #include "uraftCommandLine.h"
+#include "uraftIGTLListeningSocket.h"
 #include "uraftIGTLMessages.h"
 #include "uraftSequenceIO.h"
-
-#include <igtlServerSocket.h>
 
 #include <chrono>
 #include <csignal>
@@ -26,8 +25,8 @@ int main(int argc, char * argv[])
     }
     std::signal(SIGPIPE, SIG_IGN); // a client that leaves gives an error on the next send
 
-    auto server = igtl::ServerSocket::New();
-    if (server->CreateServer(a.GetInt("port")) != 0)
+    auto server = live::ListeningSocket::New();
+    if (server->Listen(a.GetInt("port")) != 0)
     {
       throw std::runtime_error("cannot serve on port " + std::to_string(a.GetInt("port")) + " (in use?)");
     }

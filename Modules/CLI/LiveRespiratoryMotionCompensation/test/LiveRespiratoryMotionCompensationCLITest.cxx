@@ -23,6 +23,7 @@
 #include <filesystem>
 #include <fstream>
 #include <map>
+#include <memory>
 #include <set>
 #include <thread>
 
@@ -309,6 +310,28 @@ TEST_F(LiveCLI, AVanishingInputKeepsTheRecordingMadeSoFar)
   EXPECT_GT(values.at("framesProcessed"), 5);
   EXPECT_LT(values.at("framesProcessed"), 200);
   EXPECT_EQ(ReadSequence(m_Folder / "live.igs.mha").frames.size(), static_cast<std::size_t>(values.at("framesProcessed")));
+}
+
+TEST_F(LiveCLI, WithReconnectTheModuleFollowsARestartedServer)
+{
+  const fs::path sequence = Sequence(20, 64, 20.0);
+  const int input = FreePort();
+  const auto replayArguments = std::vector<std::string>{ "--inputSequence", sequence.string(), "--port",
+                                                         std::to_string(input), "--waitSeconds", "60" };
+  auto first = std::make_unique<Process>(REPLAY_EXECUTABLE, replayArguments, m_Folder / "replay1.log");
+  std::this_thread::sleep_for(300ms);
+  Process live(LIVE_EXECUTABLE,
+               { "--inputServer", "127.0.0.1:" + std::to_string(input), "--outputPort", std::to_string(FreePort()),
+                 "--threads", "1", "--reconnect", "--maximumFrames", "30", "--returnparameterfile",
+                 (m_Folder / "live.txt").string() },
+               m_Folder / "live.log");
+  ASSERT_EQ(first->Wait(), 0) << Text(m_Folder / "replay1.log"); // sent its 20 frames and closed
+  // The same port again at once, though its last connection is in TIME_WAIT.
+  Process second(REPLAY_EXECUTABLE, replayArguments, m_Folder / "replay2.log");
+  ASSERT_EQ(live.Wait(), 0) << Text(m_Folder / "live.log");
+  EXPECT_NE(Text(m_Folder / "live.log").find("reconnected to 127.0.0.1"), std::string::npos) << Text(m_Folder / "live.log");
+  EXPECT_EQ(ReturnValues(m_Folder / "live.txt").at("framesProcessed"), 30);
+  EXPECT_EQ(second.Wait(), 0) << Text(m_Folder / "replay2.log");
 }
 
 TEST_F(LiveCLI, AnUnreachableInputIsAOneLineErrorAndWritesNothing)
