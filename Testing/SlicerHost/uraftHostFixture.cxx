@@ -7,10 +7,16 @@
 #include <atomic>
 #include <cctype>
 #include <cmath>
+#include <chrono>
 #include <cstdlib>
 #include <fstream>
+#include <future>
 #include <sstream>
+#include <thread>
 
+#include <arpa/inet.h>
+#include <netinet/in.h>
+#include <sys/socket.h>
 #include <sys/stat.h>
 #include <unistd.h>
 
@@ -439,6 +445,100 @@ DataKind KindOf(const cli::ParameterDescription & p)
     return Contains(p.name, "moving") ? DataKind::MovingFrame : DataKind::Frame;
   }
   return DataKind::Other;
+}
+
+namespace
+{
+
+/** A loopback port nothing listens on now. */
+int FreeLoopbackPort()
+{
+  const int descriptor = ::socket(AF_INET, SOCK_STREAM, 0);
+  sockaddr_in address{};
+  address.sin_family = AF_INET;
+  address.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
+  socklen_t length = sizeof(address);
+  ::bind(descriptor, reinterpret_cast<sockaddr *>(&address), length);
+  ::getsockname(descriptor, reinterpret_cast<sockaddr *>(&address), &length);
+  ::close(descriptor);
+  return ntohs(address.sin_port);
+}
+
+/** Another module running beside the hosted one. */
+class ProcessCompanion : public Companion
+{
+public:
+  ProcessCompanion(const fs::path & executable, std::vector<std::string> arguments)
+    : m_Run(std::async(std::launch::async, [executable, arguments] { return RunProcess(executable, arguments, 120); }))
+  {}
+  ~ProcessCompanion() override { m_Run.wait(); }
+
+private:
+  std::future<ProcessResult> m_Run;
+};
+
+/** A client that connects (retrying while the server starts) and reads until the server closes. */
+class ReadingCompanion : public Companion
+{
+public:
+  explicit ReadingCompanion(int port)
+    : m_Thread([port] {
+      const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(60);
+      while (std::chrono::steady_clock::now() < deadline)
+      {
+        const int descriptor = ::socket(AF_INET, SOCK_STREAM, 0);
+        sockaddr_in address{};
+        address.sin_family = AF_INET;
+        address.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
+        address.sin_port = htons(static_cast<uint16_t>(port));
+        if (::connect(descriptor, reinterpret_cast<sockaddr *>(&address), sizeof(address)) == 0)
+        {
+          char buffer[65536];
+          while (::recv(descriptor, buffer, sizeof(buffer), 0) > 0)
+          {
+          }
+          ::close(descriptor);
+          return;
+        }
+        ::close(descriptor);
+        std::this_thread::sleep_for(std::chrono::milliseconds(100));
+      }
+    })
+  {}
+  ~ReadingCompanion() override { m_Thread.join(); }
+
+private:
+  std::thread m_Thread;
+};
+
+} // namespace
+
+std::unique_ptr<Companion> StartCompanion(const DiscoveredModule & module, CommandLine & commandLine)
+{
+  if (module.name == "URAFTReplayServer")
+  {
+    const int port = FreeLoopbackPort();
+    commandLine.Set("port", std::to_string(port));
+    commandLine.Set("frameRate", "50");
+    return std::make_unique<ReadingCompanion>(port);
+  }
+  if (module.name == "LiveRespiratoryMotionCompensation")
+  {
+    const DiscoveredModule * replay = FindModule("URAFTReplayServer");
+    if (!replay)
+    {
+      return nullptr;
+    }
+    const int port = FreeLoopbackPort();
+    commandLine.Set("inputServer", "127.0.0.1:" + std::to_string(port));
+    commandLine.Set("reconnect", "true");
+    commandLine.Set("maximumFrames", "3");
+    commandLine.Set("outputPort", std::to_string(FreeLoopbackPort()));
+    return std::make_unique<ProcessCompanion>(
+      replay->executable, std::vector<std::string>{ "--inputSequence", HostData::Get().Sequence().string(), "--port",
+                                                    std::to_string(port), "--frameRate", "20", "--waitSeconds", "60" });
+  }
+  return nullptr;
 }
 
 CommandLine ValidCommandLine(const DiscoveredModule & module, RunFolder & folder)

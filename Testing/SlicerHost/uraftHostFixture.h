@@ -9,6 +9,7 @@
 #include <gtest/gtest.h>
 
 #include <functional>
+#include <memory>
 #include <set>
 
 namespace uraft::host
@@ -81,6 +82,18 @@ using Override = std::function<std::optional<std::string>(const cli::ParameterDe
  *  path in out/, every scalar its default, then the small settings of the project's modules (few frames, two
  *  training steps, a demons method, one thread) so that every module runs in seconds. */
 CommandLine ValidCommandLine(const DiscoveredModule & module, RunFolder & folder);
+
+/** What a networked module runs against on loopback, stopped and waited for when destroyed. */
+class Companion
+{
+public:
+  virtual ~Companion() = default;
+};
+
+/** For the networked modules, a companion and the command-line settings that reach it: a replay server of
+ *  HostData's sequence for LiveRespiratoryMotionCompensation (--inputServer, --reconnect, three frames, a free
+ *  --outputPort), a client that reads until the end for URAFTReplayServer (a free --port). Null for the others. */
+std::unique_ptr<Companion> StartCompanion(const DiscoveredModule & module, CommandLine & commandLine);
 
 /** The kind of data a parameter holds, as the host sees it. */
 enum class DataKind

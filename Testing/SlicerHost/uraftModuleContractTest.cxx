@@ -87,6 +87,8 @@ TEST_P(ModuleContract, RunsFromACommandLineBuiltFromItsDescription)
   RunFolder folder;
   CommandLine commandLine = ValidCommandLine(*m_Module, folder);
   commandLine.Append("--echo");
+  // The networked modules run against a companion on loopback, as a host would pair them.
+  const std::unique_ptr<Companion> companion = StartCompanion(*m_Module, commandLine);
   const ProcessResult result = RunHosted(*m_Module, commandLine, folder);
   EXPECT_TRUE(SucceedsAsAHostExpects(*m_Module, commandLine, result, folder));
   // --echo lists the parsed parameters as name=value lines before the run.

@@ -103,8 +103,8 @@ double Percentile(std::vector<double> values, double share)
   return values[std::min(values.size() - 1, rank > 0 ? rank - 1 : 0)];
 }
 
-/** A receiver of the input server, connected again when it went away and reconnection is on (for up to 30 s);
- *  null when the input has ended. */
+/** A receiver of the input server, connected again (for up to 30 s) when reconnection is on; null when it is off
+ *  or the server did not come back. */
 std::unique_ptr<live::FrameReceiver> Reconnected(const LiveSettings & settings)
 {
   const auto deadline = std::chrono::steady_clock::now() + 30s;
@@ -112,8 +112,20 @@ std::unique_ptr<live::FrameReceiver> Reconnected(const LiveSettings & settings)
   {
     try
     {
-      auto receiver = std::make_unique<live::FrameReceiver>(settings.input);
-      std::cerr << "reconnected to " << settings.input.host << ':' << settings.input.port << std::endl;
+      std::unique_ptr<live::FrameReceiver> receiver;
+    try
+    {
+      receiver = std::make_unique<live::FrameReceiver>(settings.input);
+    }
+    catch (const std::runtime_error &)
+    {
+      receiver = Reconnected(settings); // a server that is still starting
+      if (!receiver)
+      {
+        throw;
+      }
+    }
+      std::cerr << "connected again to " << settings.input.host << ':' << settings.input.port << std::endl;
       return receiver;
     }
     catch (const std::runtime_error &)
@@ -252,7 +264,19 @@ int main(int argc, char * argv[])
     LiveCompensation compensation(settings);
     live::ResultServer results(settings.outputPort);
     std::cout << "serving results on port " << results.Port() << std::endl;
-    auto receiver = std::make_unique<live::FrameReceiver>(settings.input);
+    std::unique_ptr<live::FrameReceiver> receiver;
+    try
+    {
+      receiver = std::make_unique<live::FrameReceiver>(settings.input);
+    }
+    catch (const std::runtime_error &)
+    {
+      receiver = Reconnected(settings); // a server that is still starting
+      if (!receiver)
+      {
+        throw;
+      }
+    }
     std::size_t received = 0, dropped = 0, rejected = 0;
     std::vector<double> latencies;
 

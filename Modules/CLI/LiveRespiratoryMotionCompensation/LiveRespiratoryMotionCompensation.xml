@@ -41,7 +41,7 @@
     <boolean>
       <name>reconnect</name>
       <label>Reconnect</label>
-      <description><![CDATA[When the input server goes away, connect to it again (for up to 30 s) instead of ending.]]></description>
+      <description><![CDATA[When the input server cannot be reached or goes away, try to connect to it again for up to 30 s instead of ending.]]></description>
       <longflag>reconnect</longflag>
       <default>false</default>
     </boolean>
