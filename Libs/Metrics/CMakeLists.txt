@@ -1,6 +1,7 @@
 # Registration quality measures: end-point error, displacement statistics, folding, NCC, MS-SSIM.
 add_library(URAFTMetrics STATIC
   src/uraftMetricRegion.cxx
+  src/uraftConfidenceCalibration.cxx
   src/uraftRegistrationMetrics.cxx
   src/uraftImageSimilarity.cxx)
 target_include_directories(URAFTMetrics PUBLIC
@@ -10,6 +11,6 @@ uraft_target_warnings(URAFTMetrics)
 
 if(BUILD_TESTING)
   uraft_add_gtest(URAFTMetricsTests
-    SOURCES test/uraftRegistrationMetricsTest.cxx test/uraftImageSimilarityTest.cxx
+    SOURCES test/uraftConfidenceCalibrationTest.cxx test/uraftRegistrationMetricsTest.cxx test/uraftImageSimilarityTest.cxx
     LIBRARIES URAFTMetrics)
 endif()

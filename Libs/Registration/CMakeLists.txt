@@ -8,6 +8,7 @@ add_library(URAFTRegistrationLib STATIC
   src/uraftDenseInverseSearchRefinement.cxx
   src/uraftElastixRegistrationMethod.cxx
   src/uraftFieldRefinement.cxx
+  src/uraftForwardBackwardConfidence.cxx
   src/uraftOpenCVRegistrationMethods.cxx
   src/uraftRefinementImages.cxx
   src/uraftRegistrationMethods.cxx
@@ -25,6 +26,7 @@ if(BUILD_TESTING)
     test/uraftDemonsRegistrationTest.cxx
     test/itkURAFTImageRegistrationFilterTest.cxx
     test/uraftFieldRefinementTest.cxx
+    test/uraftForwardBackwardConfidenceTest.cxx
     test/uraftRegistrationMethodsTest.cxx
     test/uraftURAFTSettingsTest.cxx)
   uraft_add_gtest(URAFTRegistrationTests

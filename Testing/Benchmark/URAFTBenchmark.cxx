@@ -8,6 +8,8 @@
 #include "uraftBenchmarkReport.h"
 
 #include "uraftCommandLine.h"
+#include "uraftConfidenceCalibration.h"
+#include "uraftForwardBackwardConfidence.h"
 #include "uraftFlowEstimator.h"
 #include "uraftModelFile.h"
 #include "uraftRegistrationMetrics.h"
@@ -172,7 +174,8 @@ SetMethodThreads(int threads)
 }
 
 Result
-Evaluate(const std::string & key, const MethodSettings & settings, const Dataset & dataset, bool warmStart)
+Evaluate(const std::string & key, const MethodSettings & settings, const Dataset & dataset, bool warmStart,
+         bool confidence)
 {
   SetMethodThreads(settings.registration.uraft.threads);
   auto method = CreateMethod(key, settings);
@@ -189,6 +192,7 @@ Evaluate(const std::string & key, const MethodSettings & settings, const Dataset
   double epeMm = 0.0, epePixels = 0.0, residual = 0.0, motion = 0.0, folding = 0.0, seconds = 0.0;
   std::vector<double> signal{ 0.0 }; // frame 0 does not move
   DisplacementFieldType::Pointer previous;
+  ConfidenceCalibration calibration;
   for (const auto & pair : dataset.pairs)
   {
     const DisplacementFieldType * initial = warmStart && dataset.sequence && method->WarmStarts() ? previous.GetPointer()
@@ -201,6 +205,11 @@ Evaluate(const std::string & key, const MethodSettings & settings, const Dataset
     residual += ResidualMotion(pair.truth, field, region);
     motion += MeanDisplacementMagnitude(pair.truth, region);
     folding += FoldingPercentage(field, region);
+    if (confidence)
+    {
+      // Every 16th pixel keeps the ranking of a 40-pair data set to about 10^5 samples.
+      calibration.Add(RegistrationConfidence(*method, pair.fixed, pair.moving, field), field, pair.truth, region, 16);
+    }
     if (dataset.sequence)
     {
       signal.push_back(MeanAxialDisplacement(field, region));
@@ -217,6 +226,11 @@ Evaluate(const std::string & key, const MethodSettings & settings, const Dataset
   result.millisecondsPerFrame = 1000.0 * seconds / n;
   result.framesPerSecond = seconds > 0.0 ? n / seconds : NotMeasured;
   result.peakMemoryMB = memory.MB();
+  if (confidence)
+  {
+    result.confidenceRankCorrelation = calibration.RankCorrelation();
+    result.confidentErrorRatio = calibration.ConfidentErrorRatio();
+  }
   if (dataset.sequence)
   {
     // No peak in the band (too short a sequence): not measured rather than an error of the whole rate.
@@ -303,6 +317,7 @@ RunBenchmark(cli::Arguments & a)
   itk::MultiThreaderBase::SetGlobalDefaultNumberOfThreads(threads);
   const bool isolate = a.GetBool("isolate");
   const bool warmStart = a.GetBool("warmStart");
+  const bool confidence = a.GetBool("confidence");
 
   MethodSettings settings;
   settings.registration.uraft = cli::ReadURAFTSettings(a); // the device is checked where the networks load, in the forked runs
@@ -459,7 +474,7 @@ RunBenchmark(cli::Arguments & a)
     {
       const auto start = Clock::now();
       auto result = Result::Deserialize(
-        RunIsolated([&] { return Evaluate(key, settings, dataset, warmStart).Serialize(); }, isolate));
+        RunIsolated([&] { return Evaluate(key, settings, dataset, warmStart, confidence).Serialize(); }, isolate));
       result.method = key;
       result.dataset = dataset.name;
       result.source = dataset.source;

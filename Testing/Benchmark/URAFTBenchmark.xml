@@ -86,6 +86,13 @@
       <longflag>warmStart</longflag>
       <default>true</default>
     </boolean>
+    <boolean>
+      <name>confidence</name>
+      <label>Confidence calibration</label>
+      <description><![CDATA[Also compute every field's forward-backward confidence (untimed) and how well it ranks the true errors.]]></description>
+      <longflag>confidence</longflag>
+      <default>false</default>
+    </boolean>
     <string-enumeration>
       <name>fieldRefinement</name>
       <label>Field refinement</label>

@@ -139,7 +139,9 @@ Result::Serialize() const
        << "\ntrueRespirationRate=" << Serialized(trueRespirationRate)
        << "\nrespirationRateError=" << Serialized(respirationRateError)
        << "\nmillisecondsPerFrame=" << Serialized(millisecondsPerFrame)
-       << "\nframesPerSecond=" << Serialized(framesPerSecond) << "\npeakMemoryMB=" << Serialized(peakMemoryMB) << "\n";
+       << "\nframesPerSecond=" << Serialized(framesPerSecond) << "\npeakMemoryMB=" << Serialized(peakMemoryMB)
+       << "\nconfidenceRankCorrelation=" << Serialized(confidenceRankCorrelation)
+       << "\nconfidentErrorRatio=" << Serialized(confidentErrorRatio) << "\n";
   return text.str();
 }
 
@@ -164,6 +166,8 @@ Result::Deserialize(const std::string & text)
   result.millisecondsPerFrame = ParseNumber(values["millisecondsPerFrame"]);
   result.framesPerSecond = ParseNumber(values["framesPerSecond"]);
   result.peakMemoryMB = ParseNumber(values["peakMemoryMB"]);
+  result.confidenceRankCorrelation = ParseNumber(values["confidenceRankCorrelation"]);
+  result.confidentErrorRatio = ParseNumber(values["confidentErrorRatio"]);
   return result;
 }
 
@@ -231,6 +235,8 @@ Summarize(const std::string & method, const std::vector<Result> & perDataset)
   summary.residualReduction = MeanOf(measured, &Result::residualReduction);
   summary.folding = MeanOf(measured, &Result::folding);
   summary.respirationRateError = MeanOf(measured, &Result::respirationRateError);
+  summary.confidenceRankCorrelation = MeanOf(measured, &Result::confidenceRankCorrelation);
+  summary.confidentErrorRatio = MeanOf(measured, &Result::confidentErrorRatio);
   double milliseconds = 0.0;
   for (const auto & result : measured)
   {
@@ -256,7 +262,7 @@ WriteCSV(const std::vector<Result> & results, const std::filesystem::path & path
   std::ostringstream csv;
   csv << "method,label,dataset,source,status,frames,epe_mm,epe_px,true_motion_mm,residual_reduction_percent,"
          "folding_percent,respiration_rate_bpm,true_respiration_rate_bpm,respiration_rate_error_bpm,ms_per_frame,"
-         "frames_per_second,peak_memory_mb\n";
+         "frames_per_second,peak_memory_mb,confidence_rank_correlation,confident_error_ratio\n";
   for (const auto & r : results)
   {
     csv << r.method << ',' << CSVField(MethodLabel(r.method)) << ',' << CSVField(r.dataset) << ',' << r.source << ','
@@ -265,7 +271,8 @@ WriteCSV(const std::vector<Result> & results, const std::filesystem::path & path
         << Number(r.residualReduction, 2) << ',' << Number(r.folding, 3) << ',' << Number(r.respirationRate, 2) << ','
         << Number(r.trueRespirationRate, 2) << ',' << Number(r.respirationRateError, 2) << ','
         << Number(r.millisecondsPerFrame, 2) << ',' << Number(r.framesPerSecond, 2) << ','
-        << Number(r.peakMemoryMB, 1) << '\n';
+        << Number(r.peakMemoryMB, 1) << ',' << Number(r.confidenceRankCorrelation, 3) << ','
+        << Number(r.confidentErrorRatio, 3) << '\n';
   }
   WriteText(csv.str(), path);
 }
@@ -354,6 +361,23 @@ MarkdownReport(const std::vector<Result> & results, const std::vector<MemoryPoin
     }
     md << ".\n\n";
     table(name, source == "simulated");
+  }
+
+  if (std::any_of(results.begin(), results.end(), [](const Result & r) { return std::isfinite(r.confidenceRankCorrelation); }))
+  {
+    md << "## Confidence calibration (forward-backward consistency)\n\n"
+       << "Spearman's rho of (1 - confidence) and the true end-point error per pixel, and the mean error of the more "
+          "confident half of the pixels over that of the rest.\n\n";
+    md << "| Method | Data set | rho | confident / rest error |\n|---|---|---:|---:|\n";
+    for (const auto & r : results)
+    {
+      if (std::isfinite(r.confidenceRankCorrelation))
+      {
+        md << "| " << MethodLabel(r.method) << " | " << r.dataset << " | " << Cell(r.confidenceRankCorrelation, 2)
+           << " | " << Cell(r.confidentErrorRatio, 2) << " |\n";
+      }
+    }
+    md << "\n";
   }
 
   if (!memory.empty())

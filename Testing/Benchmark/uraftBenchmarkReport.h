@@ -33,6 +33,8 @@ struct Result
   double millisecondsPerFrame = NotMeasured;
   double framesPerSecond = NotMeasured;
   double peakMemoryMB = NotMeasured; ///< resident-memory high-water mark above the start of the registrations
+  double confidenceRankCorrelation = NotMeasured; ///< ConfidenceCalibration::RankCorrelation (with --confidence)
+  double confidentErrorRatio = NotMeasured;       ///< ConfidenceCalibration::ConfidentErrorRatio (with --confidence)
 
   /** key=value lines (for the pipe from a child process) and back. */
   std::string Serialize() const;

@@ -41,6 +41,9 @@ struct CompensationParameters
   bool warmStart = true;
   /** Register the compensated frames to the reference again to measure the residual motion. */
   bool computeResidual = true;
+  /** The per-pixel confidence of every frame's field (RegistrationConfidence: a registration of the swapped pair,
+   *  which doubles the registration's work). */
+  bool computeConfidence = false;
   /** Compute CompensationResult::dominantFrequencyMap (a spectrum per pixel; about 0.5 s for 240 frames of
    *  256 x 256 on two cores); the rate and the sequence's spectrum are computed either way. */
   bool computeFrequencyMap = true;
@@ -123,6 +126,9 @@ struct CompensationResult
   double respirationRate = 0.0;             ///< breaths/min, 0 when not measurable
   double dominantFrequency = 0.0;           ///< Hz, 0 when not measurable
   ImageType::Pointer dominantFrequencyMap;  ///< Hz per pixel, reference grid (null unless computeFrequencyMap)
+
+  ImageSequence confidence;                 ///< per frame, in [0, 1], reference grid (empty unless computeConfidence)
+  std::vector<double> meanConfidence;       ///< per frame, over the region (empty unless computeConfidence)
 
   itk::Point<double, 2> trackPoint;         ///< mm
   std::vector<double> trackedBefore;        ///< ||u_i(p)||, mm

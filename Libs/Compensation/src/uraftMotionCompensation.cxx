@@ -1,6 +1,7 @@
 #include "uraftMotionCompensation.h"
 
 #include "uraftFlowEstimator.h"
+#include "uraftForwardBackwardConfidence.h"
 #include "uraftImageIO.h"
 #include "uraftRegistrationMetrics.h"
 
@@ -354,6 +355,32 @@ void MeasureResidual(RegistrationMethod & method, const CompensationParameters &
   result.trackedAfter = PointDisplacementCurve(result.residualFields, result.trackPoint);
 }
 
+/** Every field's confidence (RegistrationConfidence) and its mean over the region; the reference's is 1. */
+void MeasureConfidence(const ImageSequence & sequence, RegistrationMethod & method,
+                       const CompensationParameters & parameters, CompensationResult & result)
+{
+  const ImageType * reference = sequence.frames[parameters.referenceFrame];
+  result.confidence.timestamps = sequence.timestamps;
+  for (std::size_t i = 0; i < sequence.frames.size(); ++i)
+  {
+    ImageType::Pointer confidence;
+    if (i == parameters.referenceFrame)
+    {
+      confidence = ImageType::New();
+      confidence->CopyInformation(reference);
+      confidence->SetRegions(reference->GetLargestPossibleRegion());
+      confidence->Allocate();
+      confidence->FillBuffer(1.0f);
+    }
+    else
+    {
+      confidence = RegistrationConfidence(method, reference, sequence.frames[i], result.fields.fields[i]);
+    }
+    result.meanConfidence.push_back(MeanValue(confidence, parameters.region));
+    result.confidence.frames.push_back(confidence);
+  }
+}
+
 /** The respiratory signal of the fields, its spectrum and rate, and the per-pixel dominant frequency. */
 void AnalyseRespiration(const ImageSequence & sequence, const CompensationParameters & parameters,
                         CompensationResult & result)
@@ -396,8 +423,12 @@ CompensationResult CompensateRespiratoryMotion(const ImageSequence & sequence, c
     progress.Frames(CompensationProgress::Stage::Registration, done, total);
   });
 
-  // Warp, and measure the motion the fields found.
+  // Warp, and measure the motion the fields found, and how far each field can be trusted.
   result.compensated = WarpSequence(sequence, result.fields);
+  if (parameters.computeConfidence)
+  {
+    MeasureConfidence(sequence, *method, parameters, result);
+  }
   result.meanDisplacementBefore = MeanDisplacementPerFrame(result.fields, parameters.region);
   result.reduction.before = MeanOverFrames(result.meanDisplacementBefore, parameters.referenceFrame);
   result.trackedBefore = PointDisplacementCurve(result.fields, result.trackPoint);

@@ -48,6 +48,9 @@ ImageType::Pointer JacobianDeterminant(const DisplacementFieldType * field);
 /** Percentage (0-100) of the region's pixels where the Jacobian determinant is <= 0 (folding). */
 double FoldingPercentage(const DisplacementFieldType * field, const MetricRegion & region = {});
 
+/** Mean of an image's values over the region (a confidence map's mean, say). */
+double MeanValue(const ImageType * image, const MetricRegion & region = {});
+
 } // namespace uraft
 
 #endif

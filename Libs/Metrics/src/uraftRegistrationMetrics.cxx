@@ -147,4 +147,16 @@ double FoldingPercentage(const DisplacementFieldType * field, const MetricRegion
   return 100.0 * s.mean;
 }
 
+double MeanValue(const ImageType * image, const MetricRegion & region)
+{
+  if (!image)
+  {
+    throw std::invalid_argument("MeanValue: missing image");
+  }
+  return Statistics<ImageType>(image, region, [&](const ImageType::IndexType & index) {
+           return static_cast<double>(image->GetPixel(index));
+         })
+    .mean;
+}
+
 } // namespace uraft

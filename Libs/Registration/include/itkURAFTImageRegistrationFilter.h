@@ -5,6 +5,7 @@
 #include "itkVector.h"
 
 #include "uraftFieldRefiner.h"
+#include "uraftForwardBackwardConfidence.h"
 #include "uraftFlowEstimator.h"
 #include "uraftURAFTSettings.h"
 
@@ -32,6 +33,10 @@ namespace itk
  * project) or as a shared uraft::FlowEstimator (SetFlowEstimator), which lets many filters of a sequence share one loaded
  * model and the fixed image's encoding. Progress events are invoked before and after the network runs.
  *
+ * With ComputeConfidenceOn, a second output (GetConfidenceOutput) gives a per-pixel confidence in [0, 1] of the
+ * field on the fixed grid, from its agreement with a registration of the swapped pair
+ * (uraft::ForwardBackwardConfidence); it doubles the work.
+ *
  * \ingroup URAFT
  */
 template <typename TFixedImage, typename TMovingImage, typename TDisplacementField>
@@ -56,6 +61,7 @@ public:
   using DisplacementFieldType = TDisplacementField;
   using DisplacementFieldPointer = typename DisplacementFieldType::Pointer;
   using FlowEstimatorPointer = std::shared_ptr<uraft::FlowEstimator>;
+  using ConfidenceImageType = Image<float, ImageDimension>;
 
   void SetFixedImage(const FixedImageType * image);
   const FixedImageType * GetFixedImage() const;
@@ -67,6 +73,13 @@ public:
 
   /** The estimated field (the filter's output). */
   DisplacementFieldType * GetDisplacementField() { return this->GetOutput(); }
+
+  /** Whether the second output, the field's confidence, is computed (off by default: it doubles the work). */
+  itkSetMacro(ComputeConfidence, bool);
+  itkGetConstMacro(ComputeConfidence, bool);
+  itkBooleanMacro(ComputeConfidence);
+  /** The field's confidence in [0, 1] on the fixed grid; empty unless ComputeConfidence is on. */
+  ConfidenceImageType * GetConfidenceOutput();
 
   /** Every setting of the registration, as one value (uraft::URAFTSettings): the model file, device, threads,
    *  iterations, precision, the network's scale and residual passes, and the refinement of its field, which this
@@ -97,6 +110,8 @@ protected:
   void GenerateInputRequestedRegion() override;
   void GenerateData() override;
   void PrintSelf(std::ostream & os, Indent indent) const override;
+  using Superclass::MakeOutput;
+  ProcessObject::DataObjectPointer MakeOutput(ProcessObject::DataObjectPointerArraySizeType index) override;
 
 private:
   uraft::URAFTSettings m_Settings;
@@ -104,6 +119,7 @@ private:
   FlowEstimatorPointer m_FlowEstimator;
   bool m_FlowEstimatorGiven{ false }; ///< set by SetFlowEstimator, not loaded from the settings' model file
   unsigned int m_IterationsRun{ 0 };
+  bool m_ComputeConfidence{ false };
 };
 
 } // namespace itk

@@ -25,6 +25,28 @@ URAFTImageRegistrationFilter<TFixedImage, TMovingImage, TDisplacementField>::URA
   this->AddRequiredInputName("FixedImage", 0);
   this->AddRequiredInputName("MovingImage", 1);
   this->AddOptionalInputName("InitialDisplacementField", 2);
+  this->SetNumberOfRequiredOutputs(2);
+  this->SetNthOutput(1, this->MakeOutput(1));
+}
+
+template <typename TFixedImage, typename TMovingImage, typename TDisplacementField>
+ProcessObject::DataObjectPointer
+URAFTImageRegistrationFilter<TFixedImage, TMovingImage, TDisplacementField>::MakeOutput(
+  ProcessObject::DataObjectPointerArraySizeType index)
+{
+  if (index == 1)
+  {
+    return ConfidenceImageType::New().GetPointer();
+  }
+  return Superclass::MakeOutput(index);
+}
+
+template <typename TFixedImage, typename TMovingImage, typename TDisplacementField>
+auto
+URAFTImageRegistrationFilter<TFixedImage, TMovingImage, TDisplacementField>::GetConfidenceOutput()
+  -> ConfidenceImageType *
+{
+  return static_cast<ConfidenceImageType *>(this->ProcessObject::GetOutput(1));
 }
 
 template <typename TFixedImage, typename TMovingImage, typename TDisplacementField>
@@ -140,6 +162,7 @@ URAFTImageRegistrationFilter<TFixedImage, TMovingImage, TDisplacementField>::Gen
   if (fixed && output)
   {
     output->CopyInformation(fixed);
+    this->GetConfidenceOutput()->CopyInformation(fixed);
   }
 }
 
@@ -194,11 +217,11 @@ URAFTImageRegistrationFilter<TFixedImage, TMovingImage, TDisplacementField>::Gen
     initialFlow = uraft::DisplacementFieldToFlow(field);
   }
 
+  const auto size = fixed->GetLargestPossibleRegion().GetSize();
+  const long shorterSide = static_cast<long>(std::min(size[0], size[1]));
   torch::Tensor flow;
   try
   {
-    const auto size = fixed->GetLargestPossibleRegion().GetSize();
-    const long shorterSide = static_cast<long>(std::min(size[0], size[1]));
     m_Settings.Resolve(m_FieldRefiner != nullptr, shorterSide).ApplyTo(*estimator, initialFlow.defined());
     flow = estimator->Estimate(uraft::ImageToTensor(fixed), uraft::ImageToTensor(moving), initialFlow);
   }
@@ -219,6 +242,36 @@ URAFTImageRegistrationFilter<TFixedImage, TMovingImage, TDisplacementField>::Gen
     {
       itkExceptionMacro(<< "refinement of the network's field failed: " << error.what());
     }
+  }
+  this->UpdateProgress(m_ComputeConfidence ? 0.5f : 0.95f);
+
+  ConfidenceImageType * confidenceOutput = this->GetConfidenceOutput();
+  if (m_ComputeConfidence)
+  {
+    // The swapped pair, from zero, through the same network and refinement.
+    torch::Tensor backward;
+    try
+    {
+      m_Settings.Resolve(m_FieldRefiner != nullptr, shorterSide).ApplyTo(*estimator, false);
+      backward = estimator->Estimate(uraft::ImageToTensor(moving), uraft::ImageToTensor(fixed));
+      if (m_FieldRefiner)
+      {
+        backward = m_FieldRefiner->Refine(moving, fixed, backward);
+      }
+    }
+    catch (const std::exception & error)
+    {
+      itkExceptionMacro(<< "the backward registration for the confidence failed: " << error.what());
+    }
+    const auto confidence = uraft::TensorToImage(uraft::ForwardBackwardConfidence(flow, backward), fixed);
+    confidenceOutput->SetBufferedRegion(confidenceOutput->GetRequestedRegion());
+    confidenceOutput->Allocate();
+    ImageAlgorithm::Copy(confidence.GetPointer(), confidenceOutput, confidence->GetLargestPossibleRegion(),
+                         confidenceOutput->GetRequestedRegion());
+  }
+  else
+  {
+    confidenceOutput->SetBufferedRegion(typename ConfidenceImageType::RegionType());
   }
   this->UpdateProgress(0.95f);
 
@@ -242,6 +295,7 @@ URAFTImageRegistrationFilter<TFixedImage, TMovingImage, TDisplacementField>::Pri
   m_Settings.Print(os, settingsIndent.str());
   os << indent << "FieldRefiner: " << (m_FieldRefiner ? m_FieldRefiner->Describe() : "none") << std::endl;
   os << indent << "FlowEstimator: " << (m_FlowEstimator ? "loaded" : "not loaded") << std::endl;
+  os << indent << "ComputeConfidence: " << (m_ComputeConfidence ? "On" : "Off") << std::endl;
 }
 
 } // namespace itk

@@ -27,6 +27,11 @@ vtkSmartPointer<vtkImageData> ToVTKImage(const DisplacementFieldSequenceImageTyp
  *  without them), and the time stamps are kept in the field data array "Timestamps". */
 vtkSmartPointer<vtkImageData> ToVTKImage(const DisplacementFieldSequence & fields, int components = 2);
 
+/** Adds a field's confidence (uraft::ForwardBackwardConfidence) as the point-data array "Confidence" of a
+ *  converted image or field of the same grid, so that a viewer can colour it by confidence; the active scalars
+ *  stay. Throws std::invalid_argument when the point counts differ. */
+void AddConfidenceArray(vtkImageData * image, const ImageType * confidence);
+
 /** From a 1-slice, 1-component vtkImageData (any numeric type, cast to float). Throws std::invalid_argument for
  *  a volume, several components, no scalars, or a direction that does not keep the image in its plane. */
 ImageType::Pointer ToITKImage(vtkImageData * image);

@@ -5,10 +5,13 @@
 #include <vtkFieldData.h>
 #include <vtkFloatArray.h>
 #include <vtkMatrix3x3.h>
+#include <vtkNew.h>
 #include <vtkPointData.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstring>
+#include <stdexcept>
 #include <numeric>
 #include <stdexcept>
 #include <string>
@@ -246,6 +249,21 @@ vtkSmartPointer<vtkImageData> ToVTKImage(const ImageType * image)
 vtkSmartPointer<vtkImageData> ToVTKImage(const SequenceImageType * image)
 {
   return ScalarsToVTK(image);
+}
+
+void AddConfidenceArray(vtkImageData * image, const ImageType * confidence)
+{
+  const auto count = static_cast<vtkIdType>(confidence->GetLargestPossibleRegion().GetNumberOfPixels());
+  if (image->GetNumberOfPoints() != count)
+  {
+    throw std::invalid_argument("the confidence and the image have different numbers of pixels");
+  }
+  vtkNew<vtkFloatArray> array;
+  array->SetName("Confidence");
+  array->SetNumberOfComponents(1);
+  array->SetNumberOfTuples(count);
+  std::copy(confidence->GetBufferPointer(), confidence->GetBufferPointer() + count, array->GetPointer(0));
+  image->GetPointData()->AddArray(array);
 }
 
 vtkSmartPointer<vtkImageData> ToVTKImage(const DisplacementFieldType * field, int components)

@@ -60,6 +60,31 @@ TEST(VTKImageConversion, ScalarImageRoundTripKeepsGeometryAndPhysicalPoints)
   }
 }
 
+TEST(VTKImageConversion, AConfidenceArrayGoesBesideTheField)
+{
+  auto field = DisplacementFieldType::New();
+  field->SetRegions(DisplacementFieldType::SizeType{ { 6, 4 } });
+  field->Allocate();
+  field->FillBuffer(VectorType(0.5f));
+  auto confidence = ImageType::New();
+  confidence->SetRegions(ImageType::SizeType{ { 6, 4 } });
+  confidence->Allocate();
+  for (std::size_t i = 0; i < 24; ++i)
+  {
+    confidence->GetBufferPointer()[i] = static_cast<float>(i) / 24.0f;
+  }
+  auto image = ToVTKImage(field);
+  AddConfidenceArray(image, confidence);
+  auto * array = image->GetPointData()->GetArray("Confidence");
+  ASSERT_NE(array, nullptr);
+  EXPECT_FLOAT_EQ(static_cast<float>(array->GetComponent(5, 0)), 5.0f / 24.0f);
+  EXPECT_STREQ(image->GetPointData()->GetScalars()->GetName(), "Displacement"); // still the active scalars
+  auto small = ImageType::New();
+  small->SetRegions(ImageType::SizeType{ { 2, 2 } });
+  small->Allocate();
+  EXPECT_THROW(AddConfidenceArray(image, small), std::invalid_argument);
+}
+
 TEST(VTKImageConversion, NonZeroStartIndexBecomesTheExtent)
 {
   auto image = test::MakeGrid<ImageType>(8, 6, 0.0, 5);

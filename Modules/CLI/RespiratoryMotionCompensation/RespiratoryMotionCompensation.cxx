@@ -41,13 +41,16 @@ std::string FrameTable(const ImageSequence & sequence, const CompensationResult 
 {
   std::ostringstream csv;
   csv << std::setprecision(8)
-      << "index,time_s,mean_displacement_before_mm,residual_after_mm,tracked_before_mm,tracked_after_mm\n";
+      << "index,time_s,mean_displacement_before_mm,residual_after_mm,tracked_before_mm,tracked_after_mm,"
+         "mean_confidence\n";
+  auto optional = [](const std::vector<double> & values, std::size_t i) {
+    return values.empty() ? std::string() : std::to_string(values[i]);
+  };
   for (std::size_t i = 0; i < sequence.frames.size(); ++i)
   {
     csv << i << ',' << sequence.timestamps[i] << ',' << r.meanDisplacementBefore[i] << ','
-        << (r.meanDisplacementAfter.empty() ? std::string() : std::to_string(r.meanDisplacementAfter[i])) << ','
-        << r.trackedBefore[i] << ',' << (r.trackedAfter.empty() ? std::string() : std::to_string(r.trackedAfter[i]))
-        << '\n';
+        << optional(r.meanDisplacementAfter, i) << ',' << r.trackedBefore[i] << ',' << optional(r.trackedAfter, i) << ','
+        << optional(r.meanConfidence, i) << '\n';
   }
   return csv.str();
 }
@@ -123,6 +126,7 @@ CompensationParameters Parameters(const cli::Arguments & a)
   p.signalMethod = a.GetString("signalMethod") == "meanAxial" ? RespiratorySignalMethod::MeanAxial
                                                                : RespiratorySignalMethod::PrincipalComponent;
   p.computeResidual = !a.GetBool("skipResidual");
+  p.computeConfidence = a.HasValue("outputConfidenceSequence");
   p.computeFrequencyMap = a.HasValue("outputReport"); // only the report shows it
   p.warmStart = !a.GetBool("coldStart");
   if (a.HasValue("trackPoint"))
@@ -219,6 +223,10 @@ int main(int argc, char * argv[])
     {
       WriteDisplacementFieldSequence(result.fields, a.GetString("outputDisplacementFieldSequence"));
     }
+    if (a.HasValue("outputConfidenceSequence"))
+    {
+      WriteSequence(result.confidence, a.GetString("outputConfidenceSequence"), false, /*compress=*/false);
+    }
     if (a.HasValue("outputTable"))
     {
       WriteText(FrameTable(sequence, result), a.GetString("outputTable"));
@@ -243,6 +251,14 @@ int main(int argc, char * argv[])
     {
       a.SetReturnValue("meanDisplacementAfter", "not measured");
       a.SetReturnValue("reductionPercent", "not measured");
+    }
+    if (parameters.computeConfidence)
+    {
+      a.SetReturnValue("meanConfidence", MeanOverFrames(result.meanConfidence, parameters.referenceFrame));
+    }
+    else
+    {
+      a.SetReturnValue("meanConfidence", "not measured");
     }
     a.SetReturnValue("respirationRate", result.respirationRate);
     a.SetReturnValue("dominantFrequency", result.dominantFrequency);

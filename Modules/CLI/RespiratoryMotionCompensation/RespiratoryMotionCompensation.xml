@@ -33,6 +33,13 @@
       <channel>output</channel>
       <longflag>outputDisplacementFieldSequence</longflag>
     </file>
+    <file fileExtensions=".igs.mha,.mha,.nrrd">
+      <name>outputConfidenceSequence</name>
+      <label>Confidence sequence</label>
+      <description><![CDATA[Every frame's field confidence in [0, 1] on the reference grid, from its agreement with a registration of the swapped pair; adds a mean-confidence column to the table and a red tint where the field is doubtful to the report. Doubles the registration's work.]]></description>
+      <channel>output</channel>
+      <longflag>outputConfidenceSequence</longflag>
+    </file>
     <table fileExtensions=".csv">
       <name>outputTable</name>
       <label>Per-frame table</label>
@@ -70,6 +77,12 @@
       <name>reductionPercent</name>
       <label>Reduction (%)</label>
       <description><![CDATA[100 (1 - after / before); "not measured" with --skipResidual.]]></description>
+      <channel>output</channel>
+    </double>
+    <double>
+      <name>meanConfidence</name>
+      <label>Mean confidence</label>
+      <description><![CDATA[Mean field confidence over the frames but the reference; "not measured" without --outputConfidenceSequence.]]></description>
       <channel>output</channel>
     </double>
     <double>

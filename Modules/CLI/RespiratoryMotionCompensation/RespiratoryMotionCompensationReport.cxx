@@ -157,6 +157,28 @@ void Place(cv::Mat & canvas, const cv::Mat & tile, cv::Point corner, const std::
   Text(canvas, title, { corner.x, corner.y - 10 }, 0.55, Black, 1);
 }
 
+/** A gray tile tinted red where the confidence (resized to the tile) is low: 0 is full red, 1 leaves the gray. */
+cv::Mat ConfidenceOverlay(const cv::Mat & gray, const ImageType * confidence)
+{
+  cv::Mat color;
+  cv::cvtColor(gray, color, cv::COLOR_GRAY2BGR);
+  cv::Mat map = ToGray(confidence, 0.0, 1.0);
+  cv::resize(map, map, gray.size(), 0.0, 0.0, cv::INTER_LINEAR);
+  for (int y = 0; y < color.rows; ++y)
+  {
+    for (int x = 0; x < color.cols; ++x)
+    {
+      const double doubt = 0.7 * (1.0 - map.at<unsigned char>(y, x) / 255.0);
+      auto & pixel = color.at<cv::Vec3b>(y, x);
+      for (int c = 0; c < 3; ++c)
+      {
+        pixel[c] = cv::saturate_cast<unsigned char>((1.0 - doubt) * pixel[c] + doubt * Red[c]);
+      }
+    }
+  }
+  return color;
+}
+
 cv::Mat FramesPanel(const ImageSequence & sequence, const CompensationResult & result,
                     const CompensationParameters & parameters)
 {
@@ -187,8 +209,16 @@ cv::Mat FramesPanel(const ImageSequence & sequence, const CompensationResult & r
   Place(canvas, show(reference, low, high), { left, top }, "reference (frame " + std::to_string(ref) + ")");
   Place(canvas, show(original, low, high), { left + tile.width + gap, top },
         "original (frame " + std::to_string(frame) + ")");
-  Place(canvas, show(compensated, low, high), { left + 2 * (tile.width + gap), top },
-        "compensated (frame " + std::to_string(frame) + ")");
+  if (result.confidence.frames.empty())
+  {
+    Place(canvas, show(compensated, low, high), { left + 2 * (tile.width + gap), top },
+          "compensated (frame " + std::to_string(frame) + ")");
+  }
+  else
+  {
+    Place(canvas, ConfidenceOverlay(show(compensated, low, high), result.confidence.frames[frame]),
+          { left + 2 * (tile.width + gap), top }, "compensated (frame " + std::to_string(frame) + "), red: doubt");
+  }
   const auto before = AbsoluteDifference(original, reference);
   const auto after = AbsoluteDifference(compensated, reference);
   const double differenceTop = 0.5 * (high - low);
@@ -225,6 +255,10 @@ cv::Mat FramesPanel(const ImageSequence & sequence, const CompensationResult & r
   }
   line("respiration rate: " + (result.spectrum.peakFound ? Number(result.respirationRate, 2) + " breaths/min"
                                                          : std::string("not measurable")));
+  if (!result.meanConfidence.empty())
+  {
+    line("mean confidence: " + Number(MeanOverFrames(result.meanConfidence, ref), 3));
+  }
   line("tracked point (red): " + Number(result.trackPoint[0], 1) + ", " + Number(result.trackPoint[1], 1) + " mm");
   return canvas;
 }

@@ -4,6 +4,7 @@
 #include "URAFTRegistrationXMLDescription.h"
 
 #include "uraftCommandLine.h"
+#include "uraftForwardBackwardConfidence.h"
 #include "uraftFrameWarp.h"
 #include "uraftImageIO.h"
 #include "uraftImageSimilarity.h"
@@ -36,9 +37,10 @@ itk::CStyleCommand::Pointer ProgressCommand(cli::ProgressReporter & progress)
 int main(int argc, char * argv[])
 {
   return cli::RunModule(URAFTRegistrationXML, argc, argv, [](cli::Arguments & a) {
-    if (!a.WasGiven("outputDisplacementFieldVolume") && !a.WasGiven("outputVolume"))
+    if (!a.WasGiven("outputDisplacementFieldVolume") && !a.WasGiven("outputVolume") &&
+        !a.WasGiven("outputConfidenceVolume"))
     {
-      throw cli::UsageError("give --outputDisplacementFieldVolume, --outputVolume or both");
+      throw cli::UsageError("give --outputDisplacementFieldVolume, --outputVolume, --outputConfidenceVolume or more");
     }
     if (a.GetInt("threads") > 0)
     {
@@ -62,6 +64,12 @@ int main(int argc, char * argv[])
     if (a.WasGiven("outputVolume"))
     {
       WriteImage(warped, a.GetString("outputVolume"));
+    }
+    if (a.WasGiven("outputConfidenceVolume"))
+    {
+      const ImageType::Pointer confidence = RegistrationConfidence(*method, fixed, moving, field);
+      WriteImage(confidence, a.GetString("outputConfidenceVolume"));
+      a.SetReturnValue("meanConfidence", MeanValue(confidence));
     }
     a.SetReturnValue("meanDisplacement", MeanDisplacementMagnitude(field));
     a.SetReturnValue("nccBefore", NormalizedCrossCorrelation(fixed, ResampleOntoGrid(moving, fixed)));

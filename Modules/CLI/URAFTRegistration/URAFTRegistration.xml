@@ -40,6 +40,13 @@
       <channel>output</channel>
       <longflag>outputVolume</longflag>
     </image>
+    <image type="scalar" fileExtensions=".mha,.mhd,.nrrd,.nii,.nii.gz">
+      <name>outputConfidenceVolume</name>
+      <label>Output confidence</label>
+      <description><![CDATA[The field's per-pixel confidence in [0, 1] on the fixed grid, from its agreement with a registration of the swapped pair (1 where they agree, 0 where the field leaves the image); costs a second registration. Optional.]]></description>
+      <channel>output</channel>
+      <longflag>outputConfidenceVolume</longflag>
+    </image>
     <double>
       <name>meanDisplacement</name>
       <label>Mean displacement (mm)</label>
@@ -50,6 +57,12 @@
       <name>nccBefore</name>
       <label>NCC before registration</label>
       <description><![CDATA[Normalized cross-correlation of the fixed image and the moving image resampled onto its grid.]]></description>
+      <channel>output</channel>
+    </double>
+    <double>
+      <name>meanConfidence</name>
+      <label>Mean confidence</label>
+      <description><![CDATA[Mean of the confidence over the fixed image, when --outputConfidenceVolume is given.]]></description>
       <channel>output</channel>
     </double>
     <double>

@@ -1,6 +1,7 @@
 #include "uraftModelFile.h"
 #include "uraftRegistrationMetrics.h"
 #include "uraftRespiratorySimulation.h"
+#include "uraftImageIO.h"
 #include "uraftSequenceIO.h"
 
 #include "itkImageFileWriter.h"
@@ -11,6 +12,7 @@
 #include <gtest/gtest.h>
 
 #include <cstdlib>
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
@@ -71,13 +73,14 @@ std::vector<std::string> Split(const std::string & line)
   return cells;
 }
 
+/** The numeric return parameters ("not measured" ones are left out). */
 std::map<std::string, double> ReturnParameters(const fs::path & file)
 {
   std::map<std::string, double> values;
   for (const auto & line : Lines(Read(file)))
   {
     const auto equals = line.find(" = ");
-    if (equals != std::string::npos)
+    if (equals != std::string::npos && line.find("not measured") == std::string::npos)
     {
       values[line.substr(0, equals)] = std::stod(line.substr(equals + 3));
     }
@@ -333,11 +336,38 @@ TEST_F(RespiratoryMotionCompensationCLI, PlainVolumeWithFrameRateReferenceAndTra
   EXPECT_NEAR(std::stod(Split(table[3])[1]) - std::stod(Split(table[1])[1]), 0.5, 1e-9); // 4 frames/s
   EXPECT_EQ(std::stod(Split(table[6])[2]), 0.0); // the reference frame 5 does not move
   EXPECT_EQ(Split(table[2])[3], "");            // no residual without the residual registration
-  // Not measured, and said so, rather than a reduction of 0 %.
+  // Not measured, and said so, rather than a reduction of 0 % (so is the confidence, not asked for).
   const std::string returned = Read(Path("return.txt"));
   EXPECT_NE(returned.find("meanDisplacementAfter = not measured"), std::string::npos) << returned;
   EXPECT_NE(returned.find("reductionPercent = not measured"), std::string::npos) << returned;
   EXPECT_NE(r.out.find("after: not measured (--skipResidual), reduction: not measured"), std::string::npos) << r.out;
+}
+
+TEST_F(RespiratoryMotionCompensationCLI, TheConfidenceSequenceLiesOnTheReferenceGridAndFillsTheTable)
+{
+  Simulate(6);
+  const Result r = Run({ "--inputSequence", Path("input.igs.mha"), "--registrationMethod", "dis", "--skipResidual",
+                         "--outputConfidenceSequence", Path("confidence.igs.mha"), "--outputTable", Path("table.csv"),
+                         "--returnparameterfile", Path("return.txt") });
+  ASSERT_EQ(r.exitCode, 0) << r.err;
+  const ImageSequence confidence = ReadSequence(Path("confidence.igs.mha"));
+  const ImageSequence input = ReadSequence(Path("input.igs.mha"));
+  ASSERT_EQ(confidence.frames.size(), 6u);
+  for (std::size_t i = 0; i < 6; ++i)
+  {
+    ASSERT_TRUE(SameGrid(confidence.frames[i], input.frames[0]));
+    const float * values = confidence.frames[i]->GetBufferPointer();
+    const std::size_t n = confidence.frames[i]->GetLargestPossibleRegion().GetNumberOfPixels();
+    EXPECT_TRUE(std::all_of(values, values + n, [](float c) { return c >= 0.0f && c <= 1.0f; }));
+    if (i == 0)
+    {
+      EXPECT_TRUE(std::all_of(values, values + n, [](float c) { return c == 1.0f; })); // the reference
+    }
+  }
+  const auto table = Lines(Read(Path("table.csv")));
+  EXPECT_EQ(Split(table[0]).back(), "mean_confidence");
+  EXPECT_GT(std::stod(Split(table[3]).back()), 0.3);
+  EXPECT_GT(ReturnParameters(Path("return.txt")).at("meanConfidence"), 0.3);
 }
 
 TEST_F(RespiratoryMotionCompensationCLI, AnEightBitSequenceIsCompensatedIntoAnEightBitOne)

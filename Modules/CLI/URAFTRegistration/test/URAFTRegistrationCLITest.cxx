@@ -143,6 +143,20 @@ TEST_F(RegistrationCLI, EveryMethodOfTheRegistryCanBeChosen)
   EXPECT_LT(MeanEndPointError(field, m_Truth, Inner()), 0.4 * MeanDisplacementMagnitude(m_Truth, Inner()));
 }
 
+TEST_F(RegistrationCLI, TheConfidenceLiesOnTheFixedGrid)
+{
+  const Result r = Run({ "--fixedVolume", In("fixed.mha"), "--movingVolume", In("moving.mha"),
+                         "--outputConfidenceVolume", In("confidence.mha"), "--registrationMethod", "dis",
+                         "--returnparameterfile", In("results.txt") });
+  ASSERT_EQ(r.exitCode, 0) << r.err;
+  const auto confidence = ReadImage(m_Folder / "confidence.mha");
+  ASSERT_TRUE(SameGrid(confidence, m_Fixed));
+  const float * values = confidence->GetBufferPointer();
+  const std::size_t n = confidence->GetLargestPossibleRegion().GetNumberOfPixels();
+  EXPECT_TRUE(std::all_of(values, values + n, [](float c) { return c >= 0.0f && c <= 1.0f; }));
+  EXPECT_GT(ReturnParameters(m_Folder / "results.txt").at("meanConfidence"), 0.5); // a smooth, recoverable bump
+}
+
 TEST_F(RegistrationCLI, FieldAlignsImagesInPhysicalSpace)
 {
   const Result r = Run({ "--fixedVolume", In("fixed.mha"), "--movingVolume", In("moving.mha"),

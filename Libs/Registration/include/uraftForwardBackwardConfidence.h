@@ -1,0 +1,37 @@
+#ifndef uraftForwardBackwardConfidence_h
+#define uraftForwardBackwardConfidence_h
+
+#include "uraftImageTypes.h"
+#include "uraftRegistrationMethod.h"
+
+#include <torch/torch.h>
+
+namespace uraft
+{
+
+/** How far the forward-backward check tolerates a mismatch: |d|^2 < Alpha (|u_f|^2 + |u_b|^2) + Beta, pixels
+ *  squared, as in UnFlow's occlusion test (Meister et al. 2018). */
+struct ConfidenceTolerance
+{
+  static constexpr double Alpha = 0.01;
+  static constexpr double Beta = 0.5;
+};
+
+/** Per-pixel confidence in [0, 1] of a forward field from its agreement with the backward one: with the forward
+ *  flow u_f (fixed(x) ~ moving(x + u_f(x))) and the backward flow u_b of the swapped pair on the same grid, the
+ *  mismatch d(x) = u_f(x) + u_b(x + u_f(x)) gives exp(-|d|^2 / (Alpha (|u_f|^2 + |u_b|^2) + Beta)). 1 where the two
+ *  registrations agree; 0 where x + u_f(x) leaves the image. Flows (2, H, W) in pixels; returns (H, W). */
+torch::Tensor ForwardBackwardConfidence(const torch::Tensor & forward, const torch::Tensor & backward);
+
+/** The same for fields in mm on one grid; the confidence lies on that grid. */
+ImageType::Pointer ForwardBackwardConfidence(const DisplacementFieldType * forward,
+                                             const DisplacementFieldType * backward);
+
+/** The confidence of `forward`, a field of `method` for (fixed, moving), from the method's registration of the
+ *  swapped pair on the fixed grid, started from zero. Costs one registration. */
+ImageType::Pointer RegistrationConfidence(RegistrationMethod & method, const ImageType * fixed, const ImageType * moving,
+                                          const DisplacementFieldType * forward);
+
+} // namespace uraft
+
+#endif
