@@ -34,8 +34,9 @@ namespace itk
  * model and the fixed image's encoding. Progress events are invoked before and after the network runs.
  *
  * With ComputeConfidenceOn, a second output (GetConfidenceOutput) gives a per-pixel confidence in [0, 1] of the
- * field on the fixed grid, from its agreement with a registration of the swapped pair
- * (uraft::ForwardBackwardConfidence); it doubles the work.
+ * field on the fixed grid: its agreement with a registration of the swapped pair (uraft::ForwardBackwardConfidence)
+ * times the texture the fixed image offers (uraft::TextureConfidence), as uraft::RegistrationConfidence gives it
+ * for any method. It doubles the work.
  *
  * \ingroup URAFT
  */

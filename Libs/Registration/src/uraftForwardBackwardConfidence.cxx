@@ -4,7 +4,11 @@
 #include "uraftSpatialTransformer.h"
 #include "uraftTensorImageBridge.h"
 
+#include <opencv2/imgproc.hpp>
+
+#include <algorithm>
 #include <stdexcept>
+#include <vector>
 
 namespace uraft
 {
@@ -42,12 +46,45 @@ ForwardBackwardConfidence(const DisplacementFieldType * forward, const Displacem
 }
 
 ImageType::Pointer
+TextureConfidence(const ImageType * fixed)
+{
+  const auto size = fixed->GetLargestPossibleRegion().GetSize();
+  const cv::Mat image(static_cast<int>(size[1]), static_cast<int>(size[0]), CV_32FC1,
+                      const_cast<float *>(fixed->GetBufferPointer()));
+  cv::Mat mean, meanOfSquares;
+  cv::GaussianBlur(image, mean, cv::Size(0, 0), 3.0);
+  cv::GaussianBlur(image.mul(image), meanOfSquares, cv::Size(0, 0), 3.0);
+  cv::Mat variance = cv::max(meanOfSquares - mean.mul(mean), 0.0);
+  std::vector<float> values(variance.begin<float>(), variance.end<float>());
+  std::nth_element(values.begin(), values.begin() + static_cast<std::ptrdiff_t>(values.size() / 2), values.end());
+  const double tau2 = std::max(1e-12, 0.02 * static_cast<double>(values[values.size() / 2]));
+  auto texture = ImageType::New();
+  texture->CopyInformation(fixed);
+  texture->SetRegions(fixed->GetLargestPossibleRegion());
+  texture->Allocate();
+  float * out = texture->GetBufferPointer();
+  for (std::size_t i = 0; i < values.size(); ++i)
+  {
+    const double v = variance.at<float>(static_cast<int>(i / size[0]), static_cast<int>(i % size[0]));
+    out[i] = static_cast<float>(v / (v + tau2));
+  }
+  return texture;
+}
+
+ImageType::Pointer
 RegistrationConfidence(RegistrationMethod & method, const ImageType * fixed, const ImageType * moving,
                        const DisplacementFieldType * forward)
 {
   const ImageType::Pointer movingOnGrid = ResampleOntoGrid(moving, fixed);
   const DisplacementFieldType::Pointer backward = method.Register(movingOnGrid, fixed, nullptr);
-  return ForwardBackwardConfidence(forward, backward);
+  const ImageType::Pointer confidence = ForwardBackwardConfidence(forward, backward);
+  const ImageType::Pointer texture = TextureConfidence(fixed);
+  const std::size_t n = confidence->GetLargestPossibleRegion().GetNumberOfPixels();
+  for (std::size_t i = 0; i < n; ++i)
+  {
+    confidence->GetBufferPointer()[i] *= texture->GetBufferPointer()[i];
+  }
+  return confidence;
 }
 
 } // namespace uraft

@@ -116,3 +116,28 @@ TEST(ForwardBackwardConfidence, TheFilterLeavesItEmptyUnlessAsked)
   EXPECT_EQ(filter->GetConfidenceOutput()->GetBufferedRegion().GetNumberOfPixels(), 0u);
   EXPECT_FALSE(filter->GetComputeConfidence());
 }
+
+TEST(ForwardBackwardConfidence, TheTextureTermDoubtsEchoFreeRegionsWhateverTheGain)
+{
+  const synthetic::Grid grid;
+  auto image = synthetic::MakeSpeckleImage(grid);
+  const auto size = image->GetLargestPossibleRegion().GetSize();
+  for (itk::ImageRegionIterator<ImageType> it(image, image->GetBufferedRegion()); !it.IsAtEnd(); ++it)
+  {
+    if (it.GetIndex()[0] < static_cast<itk::IndexValueType>(size[0] / 2))
+    {
+      it.Set(10.0f); // echo-free water
+    }
+  }
+  const auto texture = TextureConfidence(image);
+  ASSERT_TRUE(SameGrid(texture, image));
+  const auto at = [&](const ImageType * map, long x) { return map->GetPixel({ { x, static_cast<long>(size[1] / 2) } }); };
+  EXPECT_LT(at(texture, 10), 0.05);
+  EXPECT_GT(at(texture, static_cast<long>(size[0]) - 20), 0.8);
+  // Twice the gain, the same texture.
+  for (itk::ImageRegionIterator<ImageType> it(image, image->GetBufferedRegion()); !it.IsAtEnd(); ++it)
+  {
+    it.Set(2.0f * it.Get());
+  }
+  EXPECT_NEAR(at(TextureConfidence(image), static_cast<long>(size[0]) - 20), at(texture, static_cast<long>(size[0]) - 20), 1e-4);
+}
