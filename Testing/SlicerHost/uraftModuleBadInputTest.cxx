@@ -188,6 +188,7 @@ TEST(URAFTRegistrationBadInput, NoOutputRequested)
   Case c(*module);
   c.commandLine.Unset("outputDisplacementFieldVolume");
   c.commandLine.Unset("outputVolume");
+  c.commandLine.Unset("outputConfidenceVolume");
   EXPECT_TRUE(FailsCleanly(*module, c.Run(), c.folder, 2));
 }
 

@@ -67,6 +67,7 @@ int main(int argc, char * argv[])
     }
     if (a.WasGiven("outputConfidenceVolume"))
     {
+      method->SetProgressObserver(nullptr); // the swapped pair's registration is not the module's progress
       const ImageType::Pointer confidence = RegistrationConfidence(*method, fixed, moving, field);
       WriteImage(confidence, a.GetString("outputConfidenceVolume"));
       a.SetReturnValue("meanConfidence", MeanValue(confidence));

@@ -265,11 +265,12 @@ TEST_F(RespiratoryMotionCompensationCLI, EndToEndWritesEveryOutput)
   // The per-frame table.
   const auto table = Lines(Read(Path("table.csv")));
   ASSERT_EQ(table.size(), 41u);
-  EXPECT_EQ(table[0], "index,time_s,mean_displacement_before_mm,residual_after_mm,tracked_before_mm,tracked_after_mm");
+  EXPECT_EQ(table[0], "index,time_s,mean_displacement_before_mm,residual_after_mm,tracked_before_mm,tracked_after_mm,"
+                      "mean_confidence");
   for (std::size_t i = 1; i < table.size(); ++i)
   {
     const auto cells = Split(table[i]);
-    ASSERT_EQ(cells.size(), 6u) << table[i];
+    ASSERT_EQ(cells.size(), 7u) << table[i]; // no confidence asked: its column stays empty
     EXPECT_EQ(std::stoul(cells[0]), i - 1);
     EXPECT_NEAR(std::stod(cells[1]), input.timestamps[i - 1], 1e-6);
     for (std::size_t c = 2; c < 6; ++c)
