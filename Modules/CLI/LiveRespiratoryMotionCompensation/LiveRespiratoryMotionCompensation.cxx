@@ -112,20 +112,8 @@ std::unique_ptr<live::FrameReceiver> Reconnected(const LiveSettings & settings)
   {
     try
     {
-      std::unique_ptr<live::FrameReceiver> receiver;
-    try
-    {
-      receiver = std::make_unique<live::FrameReceiver>(settings.input);
-    }
-    catch (const std::runtime_error &)
-    {
-      receiver = Reconnected(settings); // a server that is still starting
-      if (!receiver)
-      {
-        throw;
-      }
-    }
-      std::cerr << "connected again to " << settings.input.host << ':' << settings.input.port << std::endl;
+      auto receiver = std::make_unique<live::FrameReceiver>(settings.input);
+      std::cerr << "connected to " << settings.input.host << ':' << settings.input.port << std::endl;
       return receiver;
     }
     catch (const std::runtime_error &)

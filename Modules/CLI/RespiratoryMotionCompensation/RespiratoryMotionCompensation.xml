@@ -36,7 +36,7 @@
     <file fileExtensions=".igs.mha,.mha,.nrrd">
       <name>outputConfidenceSequence</name>
       <label>Confidence sequence</label>
-      <description><![CDATA[Every frame's field confidence in [0, 1] on the reference grid, from its agreement with a registration of the swapped pair; adds a mean-confidence column to the table and a red tint where the field is doubtful to the report. Doubles the registration's work.]]></description>
+      <description><![CDATA[Every frame's field confidence in [0, 1] on the reference grid, from its agreement with a registration of the swapped pair; adds a mean-confidence column to the table and a red tint where the field is doubtful to the report. Costs one more registration per frame.]]></description>
       <channel>output</channel>
       <longflag>outputConfidenceSequence</longflag>
     </file>

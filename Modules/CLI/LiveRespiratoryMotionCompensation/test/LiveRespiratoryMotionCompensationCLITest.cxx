@@ -329,7 +329,7 @@ TEST_F(LiveCLI, WithReconnectTheModuleFollowsARestartedServer)
   // The same port again at once, though its last connection is in TIME_WAIT.
   Process second(REPLAY_EXECUTABLE, replayArguments, m_Folder / "replay2.log");
   ASSERT_EQ(live.Wait(), 0) << Text(m_Folder / "live.log");
-  EXPECT_NE(Text(m_Folder / "live.log").find("connected again to 127.0.0.1"), std::string::npos) << Text(m_Folder / "live.log");
+  EXPECT_NE(Text(m_Folder / "live.log").find("connected to 127.0.0.1"), std::string::npos) << Text(m_Folder / "live.log");
   EXPECT_EQ(ReturnValues(m_Folder / "live.txt").at("framesProcessed"), 30);
   EXPECT_EQ(second.Wait(), 0) << Text(m_Folder / "replay2.log");
 }
