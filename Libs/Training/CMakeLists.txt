@@ -6,7 +6,8 @@ add_library(URAFTTraining STATIC
   src/uraftTrainingSample.cxx
   src/uraftTrainer.cxx
   src/uraftModelDiagnostics.cxx
-  src/uraftTrainingData.cxx)
+  src/uraftTrainingData.cxx
+  src/uraftSequenceAdaptation.cxx)
 target_include_directories(URAFTTraining PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
 target_link_libraries(URAFTTraining PUBLIC URAFTNetwork URAFTCommon PRIVATE URAFTSimulation URAFTRegistrationLib)
 uraft_target_warnings(URAFTTraining)
@@ -19,7 +20,8 @@ if(BUILD_TESTING)
       test/uraftTrainerTest.cxx
       test/uraftModelDiagnosticsTest.cxx
       test/uraftTrainingDataTest.cxx
-    LIBRARIES URAFTTraining URAFTNetwork)
+      test/uraftSequenceAdaptationTest.cxx
+    LIBRARIES URAFTTraining URAFTNetwork URAFTSimulation)
 
   # Acceptance targets of the shipped model's features and refinement; see Docs/Training.md.
   uraft_add_gtest(URAFTTrainingModelQualityTests

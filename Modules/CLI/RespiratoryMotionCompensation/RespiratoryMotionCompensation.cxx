@@ -6,14 +6,17 @@
 
 #include "uraftAtomicOutput.h"
 #include "uraftCommandLine.h"
+#include "uraftFlowEstimator.h"
 #include "uraftImageIO.h"
 #include "uraftMotionCompensation.h"
 #include "uraftProgressReporter.h"
 #include "uraftSequenceIO.h"
 #include "uraftRegistrationMethodArguments.h"
+#include "uraftSequenceAdaptation.h"
 
 #include "itkMultiThreaderBase.h"
 
+#include <cstdint>
 #include <fstream>
 #include <iomanip>
 #include <iostream>
@@ -127,6 +130,14 @@ CompensationParameters Parameters(const cli::Arguments & a)
                                                                : RespiratorySignalMethod::PrincipalComponent;
   p.computeResidual = !a.GetBool("skipResidual");
   p.computeConfidence = a.HasValue("outputConfidenceSequence");
+  if ((a.GetInt("adaptationSteps") > 0 || a.HasValue("outputModel")) && p.method != "uraft")
+  {
+    throw cli::UsageError("--adaptationSteps and --outputModel adapt the U-RAFT network: use --registrationMethod uraft");
+  }
+  if (a.HasValue("outputModel") && a.GetInt("adaptationSteps") == 0)
+  {
+    throw cli::UsageError("--outputModel needs --adaptationSteps");
+  }
   p.computeFrequencyMap = a.HasValue("outputReport"); // only the report shows it
   p.warmStart = !a.GetBool("coldStart");
   if (a.HasValue("trackPoint"))
@@ -160,6 +171,31 @@ CompensationParameters Parameters(const cli::Arguments & a)
   return p;
 }
 
+/** --adaptationSteps: a copy of the network fine-tuned on the sequence's own frames, which compensates it (and is
+ *  written with --outputModel); the model file is only read. */
+void AdaptNetwork(const cli::Arguments & a, const ImageSequence & sequence, CompensationParameters & p)
+{
+  const URAFTSettings & uraft = p.registration.uraft;
+  const Model model =
+    LoadModel(uraft.modelFileName.empty() ? DefaultModelPath() : std::filesystem::path(uraft.modelFileName));
+  SetNumberOfThreads(uraft.threads);
+  AdaptationOptions options;
+  options.steps = a.GetInt("adaptationSteps");
+  options.seed = static_cast<std::uint64_t>(a.GetInt("seed"));
+  cli::ProgressBar bar("Adapting the network", options.steps, std::cerr);
+  const Model adapted = AdaptToSequence(model, sequence, options, [&](const TrainingProgress & step) {
+    std::ostringstream loss;
+    loss << "loss " << std::fixed << std::setprecision(4) << step.loss;
+    bar.Update(step.step, loss.str());
+  });
+  bar.Finish();
+  if (a.HasValue("outputModel"))
+  {
+    SaveModel(adapted, a.GetString("outputModel"));
+  }
+  p.registration.flowEstimator = std::make_shared<FlowEstimator>(adapted, ParseDevice(uraft.device));
+}
+
 } // namespace
 
 int main(int argc, char * argv[])
@@ -185,6 +221,10 @@ int main(int argc, char * argv[])
     if (!(parameters.frameRate > 0.0) && !(sequence.FrameRate() > 0.0))
     {
       throw std::runtime_error("the sequence's time stamps give no positive frame rate; give --frameRate");
+    }
+    if (a.GetInt("adaptationSteps") > 0)
+    {
+      AdaptNetwork(a, sequence, parameters);
     }
     progress.Progress(0.02);
 

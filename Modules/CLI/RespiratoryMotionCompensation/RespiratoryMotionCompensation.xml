@@ -281,6 +281,42 @@
   </parameters>
 
   <parameters advanced="true">
+    <label>Adaptation</label>
+    <description><![CDATA[Test-time adaptation of the network to the sequence.]]></description>
+    <integer>
+      <name>adaptationSteps</name>
+      <label>Adaptation steps</label>
+      <description><![CDATA[uraft: fine-tune a copy of the network for this many steps on pairs of the sequence's own frames, with the unsupervised training loss, then compensate with it; 0 (the default) uses the model as it is. The model file is never changed.]]></description>
+      <longflag>adaptationSteps</longflag>
+      <default>0</default>
+      <constraints>
+        <minimum>0</minimum>
+        <maximum>100000</maximum>
+        <step>1</step>
+      </constraints>
+    </integer>
+    <integer>
+      <name>seed</name>
+      <label>Seed</label>
+      <description><![CDATA[Seed of the adaptation's pairs and augmentation: the same seed and threads give the same adapted network.]]></description>
+      <longflag>seed</longflag>
+      <default>1</default>
+      <constraints>
+        <minimum>0</minimum>
+        <maximum>2147483647</maximum>
+        <step>1</step>
+      </constraints>
+    </integer>
+    <file fileExtensions=".pt">
+      <name>outputModel</name>
+      <label>Adapted model</label>
+      <description><![CDATA[The adapted network as a model file, for later runs on the same scanner.]]></description>
+      <channel>output</channel>
+      <longflag>outputModel</longflag>
+    </file>
+  </parameters>
+
+  <parameters advanced="true">
     <label>Analysis</label>
     <description><![CDATA[Respiratory band, signal and statistics.]]></description>
     <double>

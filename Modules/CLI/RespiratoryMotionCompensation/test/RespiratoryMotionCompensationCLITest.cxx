@@ -148,11 +148,12 @@ protected:
 
   /** A tiny breathing lung sequence at 8 frames per second, written PLUS-style with time stamps (float pixels,
    *  or the 8-bit gray levels of a scanner's recording). */
-  RespiratorySimulation Simulate(unsigned frames, const std::string & name = "input.igs.mha", bool asUInt8 = false) const
+  RespiratorySimulation Simulate(unsigned frames, const std::string & name = "input.igs.mha", bool asUInt8 = false,
+                                 unsigned size = 48) const
   {
     RespiratorySimulationParameters p;
-    p.width = 48;
-    p.height = 48;
+    p.width = size;
+    p.height = size;
     p.spacing = 0.4;
     p.origin[0] = -9.6;
     p.origin[1] = 2.0;
@@ -369,6 +370,38 @@ TEST_F(RespiratoryMotionCompensationCLI, TheConfidenceSequenceLiesOnTheReference
   EXPECT_EQ(Split(table[0]).back(), "mean_confidence");
   EXPECT_GT(std::stod(Split(table[3]).back()), 0.3);
   EXPECT_GT(ReturnParameters(Path("return.txt")).at("meanConfidence"), 0.3);
+}
+
+TEST_F(RespiratoryMotionCompensationCLI, AdaptationWorksOnACopyAndLeavesTheModelFile)
+{
+  Simulate(6, "input.igs.mha", false, 64); // adaptation crops 64 pixels at least
+  fs::copy_file(DefaultModelPath(), Path("model.pt"));
+  const std::string before = Read(Path("model.pt"));
+  const Result r = Run({ "--inputSequence", Path("input.igs.mha"), "--model", Path("model.pt"), "--adaptationSteps", "2",
+                         "--seed", "3", "--threads", "1", "--skipResidual", "--outputModel", Path("adapted.pt"),
+                         "--outputDisplacementFieldSequence", Path("fields.mha") });
+  ASSERT_EQ(r.exitCode, 0) << r.err;
+  EXPECT_EQ(Read(Path("model.pt")), before); // byte for byte
+  const Model adapted = LoadModel(Path("adapted.pt"));
+  const Model original = LoadModel(Path("model.pt"));
+  EXPECT_EQ(adapted.metadata.trainingSteps, original.metadata.trainingSteps + 2);
+  EXPECT_NE(adapted.metadata.trainingData.find("adapted for 2 steps"), std::string::npos);
+  EXPECT_EQ(ReadDisplacementFieldSequence(Path("fields.mha")).fields.size(), 6u);
+
+  // The same seed gives the same adapted network.
+  const Result again = Run({ "--inputSequence", Path("input.igs.mha"), "--model", Path("model.pt"), "--adaptationSteps",
+                             "2", "--seed", "3", "--threads", "1", "--skipResidual", "--outputModel", Path("again.pt") });
+  ASSERT_EQ(again.exitCode, 0) << again.err;
+  const auto first = LoadModel(Path("adapted.pt")).network->named_parameters();
+  for (const auto & parameter : LoadModel(Path("again.pt")).network->named_parameters())
+  {
+    EXPECT_TRUE(torch::equal(parameter.value(), first[parameter.key()])) << parameter.key();
+  }
+
+  // Adaptation is the network's.
+  EXPECT_EQ(Run({ "--inputSequence", Path("input.igs.mha"), "--registrationMethod", "demons", "--adaptationSteps", "2" })
+              .exitCode,
+            2);
 }
 
 TEST_F(RespiratoryMotionCompensationCLI, AnEightBitSequenceIsCompensatedIntoAnEightBitOne)
