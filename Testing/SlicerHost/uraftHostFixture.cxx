@@ -56,7 +56,8 @@ const std::map<std::string, std::map<std::string, std::string>> & ModuleSettings
         { "modelIterations", "1" },
         { "validationInterval", "1" },
         { "checkpointInterval", "1" } } },
-    { "RespiratoryMotionCompensation", { { "registrationMethod", "demons" }, { "iterations", "5" } } },
+    // An empty value leaves the parameter out: the adapted network's file needs the network.
+    { "RespiratoryMotionCompensation", { { "registrationMethod", "demons" }, { "iterations", "5" }, { "outputModel", "" } } },
     // One short simulated dataset: the defaults are a full benchmark run (minutes in a release build, more than
     // a test may take under the sanitizers).
     { "URAFTBenchmark",
@@ -557,7 +558,10 @@ CommandLine ValidCommandLine(const DiscoveredModule & module, RunFolder & folder
       const auto setting = settings->second.find(p->name);
       if (setting != settings->second.end())
       {
-        commandLine.Set(p->name, setting->second);
+        if (!setting->second.empty())
+        {
+          commandLine.Set(p->name, setting->second);
+        }
         continue;
       }
     }
