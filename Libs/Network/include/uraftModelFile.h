@@ -49,6 +49,12 @@ void SaveModel(const Model & model, const std::filesystem::path & path);
  *  one-line message naming the file. The network is returned in evaluation mode on the CPU. */
 Model LoadModel(const std::filesystem::path & path);
 
+/** Copies every parameter and buffer of `source`'s network into `target`'s, which has the same architecture. */
+void CopyWeights(const Model & source, Model & target);
+
+/** A model with a network of its own: the same configuration, weights and metadata, sharing no tensor. */
+Model CloneModel(const Model & model);
+
 /** File names of the models shipped with the project (Resources/Models, installed in share/URAFT/Models). */
 inline constexpr const char * ShippedSmallModelFileName = "uraft-small.pt"; ///< the default model
 inline constexpr const char * ShippedFullModelFileName = "uraft-full.pt";

@@ -275,4 +275,36 @@ DefaultModelPath()
                            " under share/URAFT/Models beside the executable's folder; set URAFT_MODEL or pass --model)");
 }
 
+void
+CopyWeights(const Model & source, Model & target)
+{
+  torch::NoGradGuard noGrad;
+  const auto parameters = source.network->parameters();
+  auto targetParameters = target.network->parameters();
+  const auto buffers = source.network->buffers();
+  auto targetBuffers = target.network->buffers();
+  if (parameters.size() != targetParameters.size() || buffers.size() != targetBuffers.size())
+  {
+    throw std::invalid_argument("CopyWeights: the networks have different architectures");
+  }
+  for (std::size_t i = 0; i < targetParameters.size(); ++i)
+  {
+    targetParameters[i].copy_(parameters[i]);
+  }
+  for (std::size_t i = 0; i < targetBuffers.size(); ++i)
+  {
+    targetBuffers[i].copy_(buffers[i]);
+  }
+}
+
+Model
+CloneModel(const Model & model)
+{
+  Model copy = model;
+  copy.network = RAFT(model.network->Configuration());
+  CopyWeights(model, copy);
+  copy.network->train(model.network->is_training());
+  return copy;
+}
+
 } // namespace uraft

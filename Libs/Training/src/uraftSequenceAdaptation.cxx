@@ -7,29 +7,6 @@
 
 namespace uraft
 {
-namespace
-{
-
-/** An independent copy of a model: its own parameters and buffers. */
-Model Copy(const Model & model)
-{
-  Model copy = model;
-  copy.network = RAFT(model.network->Configuration());
-  torch::NoGradGuard noGradient;
-  const auto parameters = model.network->named_parameters();
-  for (auto & parameter : copy.network->named_parameters())
-  {
-    parameter.value().copy_(parameters[parameter.key()]);
-  }
-  const auto buffers = model.network->named_buffers();
-  for (auto & buffer : copy.network->named_buffers())
-  {
-    buffer.value().copy_(buffers[buffer.key()]);
-  }
-  return copy;
-}
-
-} // namespace
 
 Model AdaptToSequence(const Model & model, const ImageSequence & sequence, const AdaptationOptions & options,
                       const std::function<void(const TrainingProgress &)> & onStep)
@@ -59,7 +36,7 @@ Model AdaptToSequence(const Model & model, const ImageSequence & sequence, const
   training.validationInterval = 0;
   training.checkpointInterval = 0;
   torch::manual_seed(options.seed);
-  Model adapted = Copy(model);
+  Model adapted = CloneModel(model);
   adapted.network->train();
   Trainer trainer(adapted, training, MakeSequencePairSource({ sequence }, pairs), {});
   trainer.Run(onStep);

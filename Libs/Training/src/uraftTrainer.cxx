@@ -124,21 +124,7 @@ Trainer::Resume()
     throw std::runtime_error("checkpoint in " + directory.string() + " holds a " + ToString(loaded.metadata.variant) +
                              " model, not " + ToString(m_Model.metadata.variant));
   }
-  {
-    torch::NoGradGuard noGrad;
-    auto source = loaded.network->parameters();
-    auto target = m_Model.network->parameters();
-    for (size_t i = 0; i < target.size(); ++i)
-    {
-      target[i].copy_(source[i]);
-    }
-    auto sourceBuffers = loaded.network->buffers();
-    auto targetBuffers = m_Model.network->buffers();
-    for (size_t i = 0; i < targetBuffers.size(); ++i)
-    {
-      targetBuffers[i].copy_(sourceBuffers[i]);
-    }
-  }
+  CopyWeights(loaded, m_Model);
   torch::load(*m_Optimizer, (directory / "optimizer.pt").string());
   std::ifstream state(directory / "state.txt");
   state >> m_Step >> m_Random;
