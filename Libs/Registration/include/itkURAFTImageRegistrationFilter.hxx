@@ -263,8 +263,7 @@ URAFTImageRegistrationFilter<TFixedImage, TMovingImage, TDisplacementField>::Gen
     {
       itkExceptionMacro(<< "the backward registration for the confidence failed: " << error.what());
     }
-    const auto confidence = uraft::TensorToImage(
-      uraft::ForwardBackwardConfidence(flow, backward) * uraft::ImageToTensor(uraft::TextureConfidence(fixed)), fixed);
+    const auto confidence = uraft::FieldConfidence(fixed, flow, backward);
     confidenceOutput->SetBufferedRegion(confidenceOutput->GetRequestedRegion());
     confidenceOutput->Allocate();
     ImageAlgorithm::Copy(confidence.GetPointer(), confidenceOutput, confidence->GetLargestPossibleRegion(),

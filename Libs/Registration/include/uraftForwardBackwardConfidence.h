@@ -23,19 +23,18 @@ struct ConfidenceTolerance
  *  registrations agree; 0 where x + u_f(x) leaves the image. Flows (2, H, W) in pixels; returns (H, W). */
 torch::Tensor ForwardBackwardConfidence(const torch::Tensor & forward, const torch::Tensor & backward);
 
-/** The same for fields in mm on one grid; the confidence lies on that grid. */
-ImageType::Pointer ForwardBackwardConfidence(const DisplacementFieldType * forward,
-                                             const DisplacementFieldType * backward);
-
 /** How much texture the fixed image offers a registration at each pixel, in [0, 1): v / (v + tau^2) for its local
  *  variance v (Gaussian window of 3 pixels) and tau^2 a fiftieth of the image's median local variance, so that the
  *  measure is blind to gain and near 1 wherever there is speckle. Echo-free regions, where the forward and backward
  *  fields agree but neither is right, score low. (The fiftieth was chosen on the benchmark: Docs/Results.md.) */
 ImageType::Pointer TextureConfidence(const ImageType * fixed);
 
-/** The confidence of `forward`, a field of `method` for (fixed, moving): its forward-backward agreement, from the
- *  method's registration of the swapped pair on the fixed grid started from zero, times the fixed image's
- *  TextureConfidence. Costs one registration. */
+/** The confidence of a registration of `fixed`, on its grid: the forward-backward agreement of its flows (pixels)
+ *  times the fixed image's TextureConfidence. What the filter's second output and RegistrationConfidence give. */
+ImageType::Pointer FieldConfidence(const ImageType * fixed, const torch::Tensor & forward, const torch::Tensor & backward);
+
+/** The confidence of `forward`, a field of `method` for (fixed, moving): FieldConfidence with the method's
+ *  registration of the swapped pair on the fixed grid, started from zero. Costs one registration. */
 ImageType::Pointer RegistrationConfidence(RegistrationMethod & method, const ImageType * fixed, const ImageType * moving,
                                           const DisplacementFieldType * forward);
 

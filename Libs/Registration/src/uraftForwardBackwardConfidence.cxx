@@ -35,17 +35,6 @@ ForwardBackwardConfidence(const torch::Tensor & forward, const torch::Tensor & b
 }
 
 ImageType::Pointer
-ForwardBackwardConfidence(const DisplacementFieldType * forward, const DisplacementFieldType * backward)
-{
-  if (!SameGrid(forward, backward))
-  {
-    throw std::invalid_argument("forward and backward fields must lie on one grid");
-  }
-  return TensorToImage(ForwardBackwardConfidence(DisplacementFieldToFlow(forward), DisplacementFieldToFlow(backward)),
-                       forward);
-}
-
-ImageType::Pointer
 TextureConfidence(const ImageType * fixed)
 {
   const auto size = fixed->GetLargestPossibleRegion().GetSize();
@@ -62,13 +51,16 @@ TextureConfidence(const ImageType * fixed)
   texture->CopyInformation(fixed);
   texture->SetRegions(fixed->GetLargestPossibleRegion());
   texture->Allocate();
-  float * out = texture->GetBufferPointer();
-  for (std::size_t i = 0; i < values.size(); ++i)
-  {
-    const double v = variance.at<float>(static_cast<int>(i / size[0]), static_cast<int>(i % size[0]));
-    out[i] = static_cast<float>(v / (v + tau2));
-  }
+  // The Mat's rows are contiguous, as the image's.
+  std::transform(variance.begin<float>(), variance.end<float>(), texture->GetBufferPointer(),
+                 [tau2](float v) { return static_cast<float>(v / (v + tau2)); });
   return texture;
+}
+
+ImageType::Pointer
+FieldConfidence(const ImageType * fixed, const torch::Tensor & forward, const torch::Tensor & backward)
+{
+  return TensorToImage(ForwardBackwardConfidence(forward, backward) * ImageToTensor(TextureConfidence(fixed)), fixed);
 }
 
 ImageType::Pointer
@@ -76,15 +68,12 @@ RegistrationConfidence(RegistrationMethod & method, const ImageType * fixed, con
                        const DisplacementFieldType * forward)
 {
   const ImageType::Pointer movingOnGrid = ResampleOntoGrid(moving, fixed);
-  const DisplacementFieldType::Pointer backward = method.Register(movingOnGrid, fixed, nullptr);
-  const ImageType::Pointer confidence = ForwardBackwardConfidence(forward, backward);
-  const ImageType::Pointer texture = TextureConfidence(fixed);
-  const std::size_t n = confidence->GetLargestPossibleRegion().GetNumberOfPixels();
-  for (std::size_t i = 0; i < n; ++i)
+  if (!SameGrid(forward, fixed))
   {
-    confidence->GetBufferPointer()[i] *= texture->GetBufferPointer()[i];
+    throw std::invalid_argument("the forward field must lie on the fixed image's grid");
   }
-  return confidence;
+  const DisplacementFieldType::Pointer backward = method.Register(movingOnGrid, fixed, nullptr);
+  return FieldConfidence(fixed, DisplacementFieldToFlow(forward), DisplacementFieldToFlow(backward));
 }
 
 } // namespace uraft
