@@ -266,6 +266,11 @@ int main(int argc, char * argv[])
       }
     }
     std::size_t received = 0, dropped = 0, rejected = 0;
+    const auto count = [&](const live::FrameReceiver & ended) { // a connection's counts, before the next one
+      received += ended.FramesReceived();
+      dropped += ended.FramesDropped();
+      rejected += ended.MessagesRejected();
+    };
     std::vector<double> latencies;
 
     // Process the newest frame, until the frames wanted are done, the input ends or a signal stops the run.
@@ -280,9 +285,7 @@ int main(int argc, char * argv[])
       {
         if (receiver->Ended())
         {
-          received += receiver->FramesReceived();
-          dropped += receiver->FramesDropped();
-          rejected += receiver->MessagesRejected();
+          count(*receiver);
           receiver = Reconnected(settings);
           if (!receiver)
           {
@@ -300,9 +303,7 @@ int main(int argc, char * argv[])
     }
     if (receiver)
     {
-      received += receiver->FramesReceived();
-      dropped += receiver->FramesDropped();
-      rejected += receiver->MessagesRejected();
+      count(*receiver);
     }
 
     // Record, and report.
