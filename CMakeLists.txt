@@ -23,36 +23,58 @@ include(CTest)
 # Shared data (real recordings) used by tests labelled SharedData; those tests skip when it is absent.
 set(URAFT_SHARED_DATA_DIR "${PROJECT_SOURCE_DIR}/../shared/data" CACHE PATH "Folder holding the PLUS sample recordings")
 
-# ---- Dependencies (Debian 12 packages; see Resources/Scripts/install-dependencies.sh)
-set(URAFT_ITK_COMPONENTS
-  ITKCommon ITKIOImageBase ITKIOMeta ITKIONRRD ITKIONIFTI ITKIOPNG ITKIOJPEG ITKIOGDCM ITKIOTransformBase
-  ITKIOTransformHDF5 ITKIOTransformInsightLegacy ITKImageGrid ITKImageFunction ITKImageIntensity ITKImageFilterBase
-  ITKDisplacementField ITKPDEDeformableRegistration ITKImageCompare ITKSmoothing ITKTransform ITKStatistics
-  ITKThresholding ITKImageFeature ITKTestKernel)
-find_package(ITK 5.2 REQUIRED COMPONENTS ${URAFT_ITK_COMPONENTS})
-include(${ITK_USE_FILE})
-# As system headers, so the project's warnings stay about the project's code.
-include_directories(SYSTEM ${ITK_INCLUDE_DIRS})
-set(URAFT_VTK_COMPONENTS
-  CommonCore CommonDataModel CommonExecutionModel CommonMath CommonTransforms FiltersGeneral FiltersHybrid ImagingCore IOImage)
-find_package(VTK 9.1 REQUIRED COMPONENTS ${URAFT_VTK_COMPONENTS})
+# Network-only: the network, its training and URAFTTrain on LibTorch alone, for GPU servers that have PyTorch but
+# no ITK, VTK or OpenCV; it trains on a data set that a full build's URAFTTrain --exportDataset wrote.
+option(URAFT_NETWORK_ONLY "Build only the network library and a trainer that reads an exported data set" OFF)
+
+# ---- Dependencies (Debian 12 packages; see Resources/Scripts/install-dependencies.sh). Any LibTorch works, Debian's
+# or a PyTorch installation's (-DCMAKE_PREFIX_PATH=$(python3 -c 'import torch; print(torch.utils.cmake_prefix_path)')).
 find_package(Torch REQUIRED)
-find_package(OpenMP REQUIRED) # LibTorch's CPU threads; OpenCV's parallel loops are run on them
-find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc video videoio)
-find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(pugixml REQUIRED)
 find_package(Threads REQUIRED)
 if(BUILD_TESTING)
-  find_package(GTest REQUIRED)
-  include(GoogleTest)
+  if(URAFT_NETWORK_ONLY)
+    find_package(GTest QUIET)
+    if(NOT GTest_FOUND)
+      message(STATUS "URAFT: no GoogleTest, so the network-only build has no tests")
+      set(BUILD_TESTING OFF)
+    endif()
+  else()
+    find_package(GTest REQUIRED)
+  endif()
+  if(BUILD_TESTING)
+    include(GoogleTest)
+  endif()
 endif()
-find_package(benchmark QUIET)
+if(NOT URAFT_NETWORK_ONLY)
+  set(URAFT_ITK_COMPONENTS
+    ITKCommon ITKIOImageBase ITKIOMeta ITKIONRRD ITKIONIFTI ITKIOPNG ITKIOJPEG ITKIOGDCM ITKIOTransformBase
+    ITKIOTransformHDF5 ITKIOTransformInsightLegacy ITKImageGrid ITKImageFunction ITKImageIntensity ITKImageFilterBase
+    ITKDisplacementField ITKPDEDeformableRegistration ITKImageCompare ITKSmoothing ITKTransform ITKStatistics
+    ITKThresholding ITKImageFeature ITKTestKernel)
+  find_package(ITK 5.2 REQUIRED COMPONENTS ${URAFT_ITK_COMPONENTS})
+  include(${ITK_USE_FILE})
+  # As system headers, so the project's warnings stay about the project's code.
+  include_directories(SYSTEM ${ITK_INCLUDE_DIRS})
+  set(URAFT_VTK_COMPONENTS
+    CommonCore CommonDataModel CommonExecutionModel CommonMath CommonTransforms FiltersGeneral FiltersHybrid ImagingCore IOImage)
+  find_package(VTK 9.1 REQUIRED COMPONENTS ${URAFT_VTK_COMPONENTS})
+  find_package(OpenMP REQUIRED) # LibTorch's CPU threads; OpenCV's parallel loops are run on them
+  find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc video videoio)
+  find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+  find_package(benchmark QUIET)
+endif()
 
 # LibTorch allocates and frees a large tensor for nearly every operation; glibc returns those blocks to the system
 # and page-faults them back in, which made an encoder pass 4x slower. jemalloc, configured to keep them
 # (Libs/Common/src/uraftJemallocConfiguration.cxx), reuses them. Off for sanitizer builds, whose allocator must stay
 # the sanitizer's.
-option(URAFT_USE_JEMALLOC "Link the executables with jemalloc (Debian libjemalloc-dev)" ON)
+if(URAFT_NETWORK_ONLY)
+  set(uraft_jemalloc_default OFF) # a GPU server's PyTorch brings its own allocators
+else()
+  set(uraft_jemalloc_default ON)
+endif()
+option(URAFT_USE_JEMALLOC "Link the executables with jemalloc (Debian libjemalloc-dev)" ${uraft_jemalloc_default})
 if(URAFT_USE_JEMALLOC)
   find_library(URAFT_JEMALLOC_LIBRARY NAMES jemalloc)
   if(NOT URAFT_JEMALLOC_LIBRARY)
@@ -104,9 +126,10 @@ function(uraft_add_cli_module name)
   install(FILES "${xml}" DESTINATION ${CMAKE_INSTALL_BINDIR})
 endfunction()
 
-# A GoogleTest executable whose tests are registered one by one with CTest.
+# A GoogleTest executable whose tests are registered one by one with CTest. SERIAL: its tests measure real time
+# (frames dropped at a stream's rate) and run alone, never beside other tests.
 function(uraft_add_gtest name)
-  cmake_parse_arguments(ARG "" "" "SOURCES;LIBRARIES;LABELS" ${ARGN})
+  cmake_parse_arguments(ARG "SERIAL" "" "SOURCES;LIBRARIES;LABELS" ${ARGN})
   add_executable(${name} ${ARG_SOURCES})
   target_link_libraries(${name} PRIVATE ${ARG_LIBRARIES} GTest::gtest GTest::gtest_main)
   target_compile_definitions(${name} PRIVATE
@@ -117,15 +140,22 @@ function(uraft_add_gtest name)
   if(NOT labels)
     set(labels unit)
   endif()
+  set(serial)
+  if(ARG_SERIAL)
+    set(serial RUN_SERIAL TRUE)
+  endif()
   gtest_discover_tests(${name}
     WORKING_DIRECTORY "${CMAKE_CURRENT_BINARY_DIR}"
     DISCOVERY_MODE PRE_TEST
-    PROPERTIES LABELS "${labels}" SKIP_REGULAR_EXPRESSION "\\[  SKIPPED \\]")
+    PROPERTIES LABELS "${labels}" SKIP_REGULAR_EXPRESSION "\\[  SKIPPED \\]" ${serial})
 endfunction()
 
 add_subdirectory(Libs)
-include(CMake/URAFTPackage.cmake)
 add_subdirectory(Modules)
+if(URAFT_NETWORK_ONLY)
+  return()
+endif()
+include(CMake/URAFTPackage.cmake)
 if(BUILD_TESTING)
   add_subdirectory(Testing)
 endif()

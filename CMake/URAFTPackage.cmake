@@ -4,6 +4,7 @@ include(CMakePackageConfigHelpers)
 
 # Library target -> exported name (URAFT::<name>).
 set(uraft_package_libraries
+  URAFTAtomicOutput AtomicOutput
   URAFTCommon Common
   URAFTCommandLine CommandLine
   URAFTMetrics Metrics
@@ -11,6 +12,7 @@ set(uraft_package_libraries
   URAFTNetwork Network
   URAFTRegistrationLib Registration
   URAFTTraining Training
+  URAFTTrainingData TrainingData
   URAFTCompensation Compensation
   URAFTVTKNodes VTKNodes)
 set(uraft_package_targets)

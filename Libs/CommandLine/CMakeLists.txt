@@ -1,5 +1,5 @@
 # The XML-driven command-line layer of every module: description parsing, argument parsing, --help,
-# Slicer progress reporting. Depends on pugixml and on Common's atomic outputs.
+# Slicer progress reporting. Depends on pugixml and on the atomic outputs.
 add_library(URAFTCommandLine STATIC
   src/uraftArguments.cxx
   src/uraftModuleDescription.cxx
@@ -12,7 +12,7 @@ add_library(URAFTCommandLine STATIC
 target_include_directories(URAFTCommandLine
   PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
   PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
-target_link_libraries(URAFTCommandLine PUBLIC URAFTCommon PRIVATE pugixml::pugixml)
+target_link_libraries(URAFTCommandLine PUBLIC URAFTAtomicOutput PRIVATE pugixml::pugixml)
 uraft_target_warnings(URAFTCommandLine)
 
 if(BUILD_TESTING)

@@ -13,6 +13,7 @@ packages=(
   libopenblas0-openmp             # optimised BLAS for LibTorch's matrix products (the default is the reference BLAS)
   libpugixml-dev                  # module descriptions
   libopenigtlink-dev              # OpenIGTLink 1.11: live frames from a PLUS server, results to Slicer
+  libgloo-dev                     # Gloo headers of LibTorch's c10d ProcessGroupGloo: data-parallel training
   libgtest-dev libgmock-dev libbenchmark-dev
 )
 

@@ -55,7 +55,10 @@ const std::map<std::string, std::map<std::string, std::string>> & ModuleSettings
         { "iterations", "1" },
         { "modelIterations", "1" },
         { "validationInterval", "1" },
-        { "checkpointInterval", "1" } } },
+        { "checkpointInterval", "1" },
+        // The module trains or exports; a data set of its own would replace the sequence it is given.
+        { "exportDataset", "" },
+        { "dataset", "" } } },
     // An empty value leaves the parameter out: the adapted network's file needs the network.
     { "RespiratoryMotionCompensation", { { "registrationMethod", "demons" }, { "iterations", "5" }, { "outputModel", "" } } },
     // One short simulated dataset: the defaults are a full benchmark run (minutes in a release build, more than

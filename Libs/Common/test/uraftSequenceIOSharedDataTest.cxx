@@ -1,4 +1,5 @@
 #include "uraftSequenceIO.h"
+#include "uraftSequenceFrameReader.h"
 
 #include <gtest/gtest.h>
 
@@ -72,3 +73,26 @@ TEST(SequenceIOSharedData, ReadsEveryRecording)
 }
 
 } // namespace
+
+TEST(SequenceIOSharedData, StreamsAPlusRecordingFrameByFrame)
+{
+  const fs::path path = SharedRecording("NwirePhantomFreehand.igs.mha");
+  if (!fs::exists(path))
+  {
+    GTEST_SKIP() << "shared data not found: " << path;
+  }
+  const auto whole = uraft::ReadSequence(path, 0.0, 2);
+  const uraft::SequenceFrameReader reader(path);
+  ASSERT_EQ(reader.NumberOfFrames(), whole.frames.size());
+  EXPECT_FALSE(reader.ReadsFrameByFrame()) << "PLUS compressed this recording: each frame reads the whole file";
+  EXPECT_EQ(reader.Timestamps(), whole.timestamps);
+  for (const std::size_t k : { std::size_t{ 0 }, std::size_t{ 50 }, whole.frames.size() - 1 })
+  {
+    const auto frame = reader.ReadFrame(k);
+    const std::size_t pixels = frame->GetLargestPossibleRegion().GetNumberOfPixels();
+    ASSERT_EQ(pixels, whole.frames[k]->GetLargestPossibleRegion().GetNumberOfPixels());
+    EXPECT_TRUE(std::equal(frame->GetBufferPointer(), frame->GetBufferPointer() + pixels,
+                           whole.frames[k]->GetBufferPointer()))
+      << "frame " << k;
+  }
+}

@@ -133,8 +133,12 @@ ToString(WeightStorage storage)
 }
 
 void
-SaveModel(const Model & model, const std::filesystem::path & path)
+SaveModel(const Model & trained, const std::filesystem::path & path)
 {
+  // A file holds CPU tensors whatever device trained them, so that every build reads it.
+  const auto parameters = trained.network->parameters();
+  const bool onCPU = parameters.empty() || parameters.front().device().is_cpu();
+  const Model model = onCPU ? trained : CloneModel(trained);
   torch::serialize::OutputArchive archive;
   WriteString(archive, FormatKey, FormatName);
   const bool half = model.metadata.weightStorage == WeightStorage::Float16;
@@ -185,7 +189,7 @@ LoadModel(const std::filesystem::path & path)
   torch::serialize::InputArchive archive;
   try
   {
-    archive.load_from(path.string());
+    archive.load_from(path.string(), torch::Device(torch::kCPU));
   }
   catch (const std::exception &)
   {

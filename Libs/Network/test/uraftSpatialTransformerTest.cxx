@@ -35,3 +35,13 @@ TEST(SpatialTransformer, IsDifferentiableInTheFlow)
   WarpImage(moving, flow).sum().backward();
   EXPECT_GT(flow.grad().abs().sum().item<double>(), 0.0);
 }
+
+TEST(SpatialTransformer, InsideFrameMaskDropsWhatTheFlowTakesOutOfTheFrame)
+{
+  auto flow = torch::zeros({ 1, 2, 16, 20 });
+  flow.select(1, 0).fill_(5.0); // the last 5 columns look beyond the right edge
+  const auto mask = InsideFrameMask(flow);
+  EXPECT_EQ(mask.sum().item<double>(), 16.0 * 15.0);
+  EXPECT_EQ(mask[0][0][3][14].item<double>(), 1.0);
+  EXPECT_EQ(mask[0][0][3][15].item<double>(), 0.0);
+}

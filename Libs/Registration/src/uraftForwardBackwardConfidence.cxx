@@ -26,12 +26,7 @@ ForwardBackwardConfidence(const torch::Tensor & forward, const torch::Tensor & b
   const auto tolerance =
     ConfidenceTolerance::Alpha * (forward.pow(2).sum(0) + backwardAtTarget.pow(2).sum(0)) + ConfidenceTolerance::Beta;
   // Where x + u_f(x) leaves the image the backward field says nothing: no confidence.
-  const auto height = forward.size(1);
-  const auto width = forward.size(2);
-  const auto x = torch::arange(width, forward.options()).view({ 1, width }) + forward[0];
-  const auto y = torch::arange(height, forward.options()).view({ height, 1 }) + forward[1];
-  const auto inside = (x >= 0) & (x <= width - 1) & (y >= 0) & (y <= height - 1);
-  return torch::exp(-mismatch / tolerance) * inside.to(forward.scalar_type());
+  return torch::exp(-mismatch / tolerance) * InsideFrameMask(forward.unsqueeze(0))[0][0];
 }
 
 ImageType::Pointer

@@ -1,6 +1,7 @@
 #ifndef uraftTrainer_h
 #define uraftTrainer_h
 
+#include "uraftDistributedTraining.h"
 #include "uraftModelFile.h"
 #include "uraftTrainingSample.h"
 #include "uraftUnsupervisedLoss.h"
@@ -58,6 +59,7 @@ struct TrainingOptions
   std::filesystem::path checkpointDirectory; ///< empty disables checkpoints and resuming
   std::filesystem::path logFile;             ///< CSV, one line per step; empty disables
   uint64_t seed = 1;
+  torch::Device device = torch::kCPU; ///< where the network trains; batches are drawn and augmented on the CPU
 };
 
 /** Learning rate of step `step` under the linear one-cycle schedule (as RAFT: peak/25 rising to the peak over
@@ -82,14 +84,25 @@ struct TrainingProgress
 };
 
 /** Unsupervised U-RAFT training: cyclic MS-SSIM loss through the spatial transformer plus smoothness, over the
- *  GRU iterations; AdamW with a one-cycle schedule and gradient clipping; checkpoints that resume exactly. */
+ *  GRU iterations; AdamW with a one-cycle schedule and gradient clipping; checkpoints that resume exactly.
+ *  Data-parallel with a communicator: every rank draws its own batches and averages its gradients with the
+ *  others' before each update, so that the ranks keep one model; rank 0 alone validates and writes the log and the
+ *  checkpoints. */
 class Trainer
 {
 public:
   Trainer(Model model, TrainingOptions options, SampleSource source, std::vector<TrainingSample> validation);
   ~Trainer();
 
-  /** Restores the latest checkpoint of checkpointDirectory; false when there is none. */
+  /** Makes this trainer one rank of a data-parallel run: takes rank 0's weights, and draws batches from the rank's
+   *  own seed (RankSeed). Call before Resume and Run. */
+  void SetCommunicator(std::shared_ptr<ProcessGroupCommunicator> communicator);
+  /** Whether this trainer validates and writes (a single process, or rank 0). */
+  bool IsLeader() const { return !m_Communicator || m_Communicator->Rank() == 0; }
+
+  /** Restores the latest checkpoint of checkpointDirectory; false when there is none. In a data-parallel run rank 0
+   *  reads it and sends it to the others, whatever the world size that wrote it: the schedule continues at its
+   *  step, and ranks other than 0 draw from their seed at that step. */
   bool Resume();
   /** Trains up to options.steps, calling `onStep` after every step. */
   void Run(const std::function<void(const TrainingProgress &)> & onStep = {});
@@ -103,6 +116,8 @@ public:
 
 private:
   void SaveCheckpoint() const;
+  /** Rank 0's weights, optimiser state and step on every rank (after a resume, or at the start). */
+  void ShareLeaderState();
   /** For `fraction` of the calls a random smooth flow shaped as `like` (N, 2, H, W) of up to perturbedStartAmplitude,
    *  else undefined: the starts of perturbedStartFraction and the warm-start errors of warpPairWarmStartFraction. */
   torch::Tensor PerturbedStart(double fraction, const torch::Tensor & like);
@@ -119,9 +134,10 @@ private:
   std::mt19937_64 m_Random;
   int64_t m_Step = 0;
   std::ofstream m_Log;
+  std::shared_ptr<ProcessGroupCommunicator> m_Communicator;
 };
 
-/** Mean end-point error (pixels) of `model` on labelled samples. */
+/** Mean end-point error (pixels) of `model` on labelled samples, on the model's device. */
 double EndPointError(RAFT & model, const std::vector<TrainingSample> & samples, int iterations);
 
 } // namespace uraft

@@ -2,6 +2,7 @@
 #define uraftTrainingData_h
 
 #include "uraftImageTypes.h"
+#include "uraftSampleSources.h"
 #include "uraftTrainingSample.h"
 
 #include <cstdint>
@@ -38,22 +39,8 @@ SampleSource MakeSimulatedPairSource(const SimulatedPairOptions & options);
 std::vector<TrainingSample> MakeSimulatedValidationSet(const SimulatedPairOptions & options, int count,
                                                        std::uint64_t firstSeed = 1);
 
-/** Unlabelled pairs of frames from recorded sequences: random frame gaps in both directions, random crops
- *  (optionally of a downsampled frame) that lie mostly inside the imaged area. */
-struct SequencePairOptions
-{
-  int64_t size = 128;
-  int batchSize = 4;
-  int maximumFrameGap = 3;
-  double maximumDownsampling = 2.0; ///< crops cover size x f pixels of the frame, f in [1, this], then resized
-  double minimumContent = 0.8;      ///< share of crop pixels brighter than the background
-};
-
-/** Keeps the frames as tensors; throws std::invalid_argument if no sequence has two frames of at least `size`. */
+/** Pairs of frames of recorded sequences (see the tensor overload in uraftSampleSources.h). */
 SampleSource MakeSequencePairSource(const std::vector<ImageSequence> & sequences, const SequencePairOptions & options);
-
-/** Each batch comes from one source, chosen with the given weights. */
-SampleSource MixSources(std::vector<std::pair<SampleSource, double>> weightedSources);
 
 } // namespace uraft
 

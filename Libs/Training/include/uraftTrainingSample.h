@@ -17,6 +17,13 @@ struct TrainingSample
   torch::Tensor trueFlow; ///< (N, 2, H, W) pixels, fixed(x) ~ moving(x + u(x)); undefined for unlabelled data
 };
 
+/** Uniform in [low, high) from the generator's bits: the same on every standard library, whose
+ *  std::uniform_real_distribution differ. */
+double Uniform(std::mt19937_64 & random, double low, double high);
+
+/** Uniform in [0, count). */
+int64_t UniformIndex(std::mt19937_64 & random, int64_t count);
+
 /** Draws a training batch; the trainer owns the random generator so a run is reproducible and resumable. */
 using SampleSource = std::function<TrainingSample(std::mt19937_64 & random)>;
 

@@ -34,6 +34,9 @@ struct UnsupervisedLossOptions
   double edgeAwareness = 0.0;     ///< 0 disables edge-aware smoothness
   int scales = 0;                 ///< MS-SSIM scales; 0 = as many as the crop allows
   bool cyclic = true;             ///< add the moving-image cycle of the U-RAFT loss
+  /** Of CensusLoss (UFlow's, robust to speckle and gain) beside MS-SSIM, on the pixels the flow keeps in the frame;
+   *  0 disables it. */
+  double censusWeight = 0.0;
 };
 
 struct LossValue
@@ -46,7 +49,7 @@ struct LossValue
 };
 
 /** Loss of one direction over the GRU iterations: sum_i w_i [1 - MSSSIM(fixed, STN(u_i, moving))
- *  + lambda S(u_i)] / sum_i w_i. Images are normalised (about [-1, 1]); they are mapped to [0, 1] for MS-SSIM. */
+ *  + lambda S(u_i) + kappa Census(fixed, STN(u_i, moving))] / sum_i w_i. Images are normalised (about [-1, 1]); they are mapped to [0, 1] for MS-SSIM. */
 LossValue DirectionalLoss(const std::vector<torch::Tensor> & flows,
                           const torch::Tensor & fixed,
                           const torch::Tensor & moving,

@@ -4,8 +4,11 @@
 #include "uraftImagePreprocessing.h"
 #include "uraftSpatialTransformer.h"
 
+#include <torch/serialize.h>
+
 #include <chrono>
 #include <cmath>
+#include <cstring>
 #include <sstream>
 
 namespace uraft
@@ -75,6 +78,7 @@ EndPointError(RAFT & model, const std::vector<TrainingSample> & samples, int ite
     return -1.0;
   }
   const bool training = model->is_training();
+  const auto device = model->parameters().front().device();
   model->eval();
   double sum = 0.0;
   int64_t count = 0;
@@ -83,10 +87,10 @@ EndPointError(RAFT & model, const std::vector<TrainingSample> & samples, int ite
     for (const auto & sample : samples)
     {
       TORCH_CHECK(sample.trueFlow.defined(), "validation samples need a true flow");
-      auto fixed = NormalizeIntensity(sample.fixed);
-      auto moving = NormalizeIntensity(sample.moving);
+      auto fixed = NormalizeIntensity(sample.fixed.to(device));
+      auto moving = NormalizeIntensity(sample.moving.to(device));
       auto prediction = model->forward(fixed, moving, iterations, {}, false);
-      auto error = (prediction.flows.back() - sample.trueFlow).pow(2).sum(1).sqrt();
+      auto error = (prediction.flows.back() - sample.trueFlow.to(device)).pow(2).sum(1).sqrt();
       sum += error.sum().item<double>();
       count += error.numel();
     }
@@ -103,6 +107,7 @@ Trainer::Trainer(Model model, TrainingOptions options, SampleSource source, std:
   , m_Random(m_Options.seed)
 {
   torch::manual_seed(m_Options.seed);
+  m_Model.network->to(m_Options.device);
   m_Optimizer = std::make_unique<torch::optim::AdamW>(
     m_Model.network->parameters(),
     torch::optim::AdamWOptions(m_Options.learningRate).weight_decay(m_Options.weightDecay).eps(1e-8));
@@ -110,30 +115,95 @@ Trainer::Trainer(Model model, TrainingOptions options, SampleSource source, std:
 
 Trainer::~Trainer() = default;
 
+void
+Trainer::SetCommunicator(std::shared_ptr<ProcessGroupCommunicator> communicator)
+{
+  m_Communicator = std::move(communicator);
+  if (m_Communicator)
+  {
+    m_Random.seed(RankSeed(m_Options.seed, m_Communicator->Rank()));
+    ShareLeaderState();
+  }
+}
+
 bool
 Trainer::Resume()
 {
   const auto directory = m_Options.checkpointDirectory;
-  if (directory.empty() || !std::filesystem::exists(directory / "state.txt"))
+  bool found = false;
+  if (IsLeader() && !directory.empty() && std::filesystem::exists(directory / "state.txt"))
   {
-    return false;
+    auto loaded = LoadModel(directory / "model.pt");
+    if (loaded.metadata.variant != m_Model.metadata.variant)
+    {
+      throw std::runtime_error("checkpoint in " + directory.string() + " holds a " +
+                               ToString(loaded.metadata.variant) + " model, not " + ToString(m_Model.metadata.variant));
+    }
+    CopyWeights(loaded, m_Model);
+    torch::load(*m_Optimizer, (directory / "optimizer.pt").string(), m_Options.device);
+    std::ifstream state(directory / "state.txt");
+    state >> m_Step >> m_Random;
+    if (!state)
+    {
+      throw std::runtime_error("corrupt training state in " + (directory / "state.txt").string());
+    }
+    found = true;
   }
-  auto loaded = LoadModel(directory / "model.pt");
-  if (loaded.metadata.variant != m_Model.metadata.variant)
+  if (m_Communicator)
   {
-    throw std::runtime_error("checkpoint in " + directory.string() + " holds a " + ToString(loaded.metadata.variant) +
-                             " model, not " + ToString(m_Model.metadata.variant));
+    auto flag = torch::tensor({ found ? int64_t{ 1 } : int64_t{ 0 } }, torch::kLong);
+    m_Communicator->Broadcast({ flag });
+    found = flag.item<int64_t>() != 0;
+    if (found)
+    {
+      ShareLeaderState();
+      if (!IsLeader())
+      {
+        m_Random.seed(RankSeed(m_Options.seed, m_Communicator->Rank()) + static_cast<std::uint64_t>(m_Step));
+      }
+    }
   }
-  CopyWeights(loaded, m_Model);
-  torch::load(*m_Optimizer, (directory / "optimizer.pt").string());
-  std::ifstream state(directory / "state.txt");
-  state >> m_Step >> m_Random;
-  if (!state)
+  if (found)
   {
-    throw std::runtime_error("corrupt training state in " + (directory / "state.txt").string());
+    torch::manual_seed(m_Options.seed + static_cast<uint64_t>(m_Step));
   }
-  torch::manual_seed(m_Options.seed + static_cast<uint64_t>(m_Step));
-  return true;
+  return found;
+}
+
+void
+Trainer::ShareLeaderState()
+{
+  auto parameters = m_Model.network->parameters();
+  auto buffers = m_Model.network->buffers();
+  parameters.insert(parameters.end(), buffers.begin(), buffers.end());
+  m_Communicator->Broadcast(parameters);
+  // The optimiser's state as rank 0 serialises it: its moments exist only after a first step.
+  std::string bytes;
+  if (IsLeader())
+  {
+    std::ostringstream stream;
+    torch::serialize::OutputArchive archive;
+    m_Optimizer->save(archive);
+    archive.save_to(stream);
+    bytes = stream.str();
+  }
+  auto header = torch::tensor({ m_Step, static_cast<int64_t>(bytes.size()) }, torch::kLong);
+  m_Communicator->Broadcast({ header });
+  m_Step = header[0].item<int64_t>();
+  auto payload = torch::zeros({ header[1].item<int64_t>() }, torch::kUInt8);
+  if (IsLeader())
+  {
+    std::memcpy(payload.data_ptr<uint8_t>(), bytes.data(), bytes.size());
+  }
+  m_Communicator->Broadcast({ payload });
+  if (!IsLeader() && payload.numel() > 0)
+  {
+    std::istringstream stream(std::string(reinterpret_cast<const char *>(payload.data_ptr<uint8_t>()),
+                                          static_cast<std::size_t>(payload.numel())));
+    torch::serialize::InputArchive archive;
+    archive.load_from(stream, m_Options.device);
+    m_Optimizer->load(archive);
+  }
 }
 
 void
@@ -159,8 +229,8 @@ Trainer::Step(const TrainingSample & raw)
 {
   m_Model.network->train();
   const auto sample = Augment(raw, m_Random, m_Options.augmentation);
-  const auto fixed = Normalize(sample.fixed, m_Model);
-  const auto moving = Normalize(sample.moving, m_Model);
+  const auto fixed = Normalize(sample.fixed.to(m_Options.device), m_Model);
+  const auto moving = Normalize(sample.moving.to(m_Options.device), m_Model);
 
   auto forward =
     m_Model.network(fixed, moving, m_Options.iterations, PerturbedStart(m_Options.perturbedStartFraction, fixed));
@@ -185,6 +255,10 @@ Trainer::Step(const TrainingSample & raw)
   }
   m_Optimizer->zero_grad();
   value.total.backward();
+  if (m_Communicator)
+  {
+    m_Communicator->AverageGradients(m_Model.network->parameters());
+  }
   torch::nn::utils::clip_grad_norm_(m_Model.network->parameters(), m_Options.gradientClip);
   m_Optimizer->step();
   ++m_Step;
@@ -249,9 +323,10 @@ Trainer::AddWarpPairTerms(const torch::Tensor & images, LossValue & value)
   const auto flow = WarpPairFlow(images);
   AugmentationOptions augmentation = m_Options.augmentation;
   augmentation.speckleStandardDeviation = m_Options.warpPairSpeckle;
-  const auto pair = Augment(TrainingSample{ WarpImage(images, flow), images, flow }, m_Random, augmentation);
-  const auto fixed = Normalize(pair.fixed, m_Model);
-  const auto movingFeatures = m_Model.network->EncodeMoving(Normalize(pair.moving, m_Model));
+  auto pair = Augment(TrainingSample{ WarpImage(images, flow), images, flow }, m_Random, augmentation);
+  pair.trueFlow = pair.trueFlow.to(m_Options.device);
+  const auto fixed = Normalize(pair.fixed.to(m_Options.device), m_Model);
+  const auto movingFeatures = m_Model.network->EncodeMoving(Normalize(pair.moving.to(m_Options.device), m_Model));
 
   const bool flowTerm = m_Options.warpFlowWeight > 0.0;
   // The context network is only needed for a flow.
@@ -284,7 +359,7 @@ Trainer::Validate()
 void
 Trainer::Run(const std::function<void(const TrainingProgress &)> & onStep)
 {
-  if (!m_Options.logFile.empty())
+  if (!m_Options.logFile.empty() && IsLeader())
   {
     if (m_Options.logFile.has_parent_path())
     {
@@ -323,7 +398,7 @@ Trainer::Run(const std::function<void(const TrainingProgress &)> & onStep)
     progress.warpFlowError = value.warpFlowError;
     progress.learningRate = learningRate;
     const bool last = m_Step == m_Options.steps;
-    if (m_Options.validationInterval > 0 && (m_Step % m_Options.validationInterval == 0 || last))
+    if (IsLeader() && m_Options.validationInterval > 0 && (m_Step % m_Options.validationInterval == 0 || last))
     {
       progress.validationEPE = Validate();
     }
@@ -339,7 +414,7 @@ Trainer::Run(const std::function<void(const TrainingProgress &)> & onStep)
       m_Log << ',' << progress.seconds << ',' << progress.featureMatching << ',' << progress.warpFlowError << '\n';
       m_Log.flush();
     }
-    if (!m_Options.checkpointDirectory.empty() && m_Options.checkpointInterval > 0 &&
+    if (IsLeader() && !m_Options.checkpointDirectory.empty() && m_Options.checkpointInterval > 0 &&
         (m_Step % m_Options.checkpointInterval == 0 || last))
     {
       SaveCheckpoint();

@@ -2,15 +2,21 @@
 
 namespace uraft
 {
-namespace
-{
 
 double
 Uniform(std::mt19937_64 & random, double low, double high)
 {
-  // Own mapping rather than std::uniform_real_distribution, whose output differs between standard libraries.
   return low + (high - low) * (static_cast<double>(random() >> 11) * 0x1.0p-53);
 }
+
+int64_t
+UniformIndex(std::mt19937_64 & random, int64_t count)
+{
+  return static_cast<int64_t>(random() % static_cast<std::uint64_t>(count));
+}
+
+namespace
+{
 
 torch::Tensor
 Photometric(const torch::Tensor & image, std::mt19937_64 & random, const AugmentationOptions & options)

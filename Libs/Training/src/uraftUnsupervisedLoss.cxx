@@ -1,5 +1,6 @@
 #include "uraftUnsupervisedLoss.h"
 
+#include "uraftCensusLoss.h"
 #include "uraftSpatialTransformer.h"
 
 #include <cmath>
@@ -133,7 +134,8 @@ DirectionalLoss(const std::vector<torch::Tensor> & flows,
   const auto n = static_cast<int>(flows.size());
   LossValue value;
   value.total = IterationWeightedMean(n, options.gamma, [&](int i) {
-    auto warped = toUnitRange(WarpImage(moving, flows[i]));
+    const auto warpedMoving = WarpImage(moving, flows[i]);
+    auto warped = toUnitRange(warpedMoving);
     auto dissimilarity = 1.0 - MultiScaleSSIM(fixedUnit, warped, options.scales).mean();
     auto smoothness = Smoothness(flows[i], fixed, options.edgeAwareness);
     if (i + 1 == n)
@@ -141,7 +143,12 @@ DirectionalLoss(const std::vector<torch::Tensor> & flows,
       value.similarity = dissimilarity.item<double>();
       value.smoothness = smoothness.item<double>();
     }
-    return dissimilarity + options.smoothnessWeight * smoothness;
+    auto term = dissimilarity + options.smoothnessWeight * smoothness;
+    if (options.censusWeight > 0.0)
+    {
+      term = term + options.censusWeight * CensusLoss(fixed, warpedMoving, InsideFrameMask(flows[i]));
+    }
+    return term;
   });
   return value;
 }

@@ -1,6 +1,9 @@
 #include "uraftSequenceAdaptation.h"
 
+#include "uraftImagePreprocessing.h"
 #include "uraftRespiratorySimulation.h"
+#include "uraftTensorImageBridge.h"
+#include "uraftUnsupervisedLoss.h"
 
 #include <gtest/gtest.h>
 
@@ -44,7 +47,38 @@ double Difference(const Model & a, const Model & b)
   return largest;
 }
 
+/** The unsupervised loss (1 - MS-SSIM plus smoothness) of `model` over the sequence's consecutive whole frames. */
+double TargetLoss(Model model, const ImageSequence & sequence)
+{
+  torch::NoGradGuard noGrad;
+  model.network->eval();
+  double total = 0.0;
+  for (size_t i = 0; i + 1 < sequence.frames.size(); ++i)
+  {
+    const auto fixed = NormalizeIntensity(ImageToTensor(sequence.frames[i]).unsqueeze(0).unsqueeze(0));
+    const auto moving = NormalizeIntensity(ImageToTensor(sequence.frames[i + 1]).unsqueeze(0).unsqueeze(0));
+    const auto flows = model.network->forward(fixed, moving, model.metadata.iterations, {}, false).flows;
+    total += DirectionalLoss({ flows.back() }, fixed, moving, UnsupervisedLossOptions{}).total.item<double>();
+  }
+  return total / static_cast<double>(sequence.frames.size() - 1);
+}
+
 } // namespace
+
+TEST(SequenceAdaptation, LowersTheUnsupervisedLossOnItsTarget)
+{
+  at::set_num_threads(2);
+  const ImageSequence sequence = Breathing();
+  // The shipped model, as --adaptationSteps adapts it: a fresh network's loss wanders before it falls.
+  const Model model = LoadModel(DefaultModelPath());
+  AdaptationOptions options;
+  options.steps = 20;
+  options.batchSize = 2;
+  options.seed = 7;
+  const double before = TargetLoss(model, sequence);
+  const double after = TargetLoss(AdaptToSequence(model, sequence, options), sequence);
+  EXPECT_LT(after, 0.9 * before) << "before " << before << ", after " << after;
+}
 
 TEST(SequenceAdaptation, ChangesACopyReproduciblyAndLeavesTheModel)
 {

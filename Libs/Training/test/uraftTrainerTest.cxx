@@ -1,4 +1,4 @@
-#include "uraftSpatialTransformer.h"
+#include "uraftShiftedTexture.h"
 #include "uraftTrainer.h"
 
 #include <gtest/gtest.h>
@@ -7,21 +7,6 @@ using namespace uraft;
 
 namespace
 {
-
-/** A textured 64x64 pair whose moving image is the fixed one shifted by a random sub-pixel translation. */
-TrainingSample
-ShiftedTexture(std::mt19937_64 & random)
-{
-  const auto seed = static_cast<int64_t>(random() >> 1);
-  auto generator = at::detail::createCPUGenerator(seed);
-  auto texture = torch::nn::functional::avg_pool2d(at::rand({ 2, 1, 80, 80 }, generator),
-                                                   torch::nn::functional::AvgPool2dFuncOptions(3).stride(1));
-  auto moving = texture.slice(2, 4, 68).slice(3, 4, 68) * 255;
-  auto flow = torch::zeros({ 2, 2, 64, 64 });
-  flow.select(1, 0).fill_(1.5);
-  flow.select(1, 1).fill_(-1.0);
-  return { WarpImage(moving, flow), moving, flow };
-}
 
 /** Options of the short runs below: a few steps with three GRU iterations and no noise. */
 TrainingOptions
@@ -166,4 +151,34 @@ TEST(Trainer, ResumesFromItsCheckpoint)
   }
   EXPECT_EQ(lines, 5); // header and four steps, step 3 once
   EXPECT_GE(resumed->Validate(), 0.0);
+}
+
+TEST(Trainer, TrainsOnACUDADeviceWhereThereIsOneAndSavesAModelEveryBuildReads)
+{
+  if (!torch::cuda::is_available())
+  {
+    GTEST_SKIP() << "no CUDA device here (LibTorch " << TORCH_VERSION << ")";
+  }
+  torch::manual_seed(4);
+  Model model;
+  model.network = RAFT(RAFTConfiguration::For(RAFTVariant::Small));
+  auto options = ShortRunOptions();
+  options.steps = 3;
+  options.device = torch::Device(torch::kCUDA, 0);
+  options.warpFlowWeight = 1.0;
+  options.perturbedStartFraction = 0.5;
+  std::mt19937_64 random(9);
+  const auto sample = ShiftedTexture(random);
+  Trainer trainer(model, options, [&](std::mt19937_64 &) { return sample; }, { sample });
+  trainer.Run();
+  EXPECT_TRUE(trainer.GetModel().network->parameters().front().is_cuda());
+  EXPECT_GE(trainer.Validate(), 0.0);
+
+  const auto path = std::filesystem::temp_directory_path() / ("uraft-cuda-model-" + std::to_string(::getpid()) + ".pt");
+  SaveModel(trainer.GetModel(), path);
+  const auto loaded = LoadModel(path);
+  std::filesystem::remove(path);
+  EXPECT_TRUE(loaded.network->parameters().front().device().is_cpu());
+  EXPECT_TRUE(torch::allclose(loaded.network->parameters().front(),
+                              trainer.GetModel().network->parameters().front().cpu()));
 }

@@ -85,7 +85,7 @@ TEST(SequencePairs, CropFramesInsideTheImagedArea)
   EXPECT_EQ(batch.fixed.sizes(), (std::vector<int64_t>{ 3, 1, 64, 64 }));
   EXPECT_FALSE(batch.trueFlow.defined());
   EXPECT_GT((batch.fixed > 2.0).to(torch::kFloat).mean().item<double>(), 0.8);
-  EXPECT_THROW(MakeSequencePairSource({}, options), std::invalid_argument);
+  EXPECT_THROW(MakeSequencePairSource(std::vector<ImageSequence>{}, options), std::invalid_argument);
 }
 
 TEST(MixSources, DrawsFromEverySourceByWeight)

@@ -3,8 +3,9 @@ uraft_add_cli_module(LiveRespiratoryMotionCompensation
   LIBRARIES URAFTLive URAFTCompensation URAFTModuleSettings URAFTCommon)
 
 if(BUILD_TESTING)
-  # Replays simulated sequences with URAFTReplayServer and checks what the module serves and records.
-  uraft_add_gtest(LiveRespiratoryMotionCompensationCLITests
+  # Replays simulated sequences with URAFTReplayServer and checks what the module serves and records; alone, since
+  # a busy core drops frames.
+  uraft_add_gtest(LiveRespiratoryMotionCompensationCLITests SERIAL
     SOURCES test/LiveRespiratoryMotionCompensationCLITest.cxx
     LIBRARIES URAFTLive URAFTCommon URAFTSimulation)
   target_compile_definitions(LiveRespiratoryMotionCompensationCLITests PRIVATE

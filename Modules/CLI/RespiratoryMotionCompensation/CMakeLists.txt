@@ -2,7 +2,7 @@
 # tables, spectrum and a PNG report drawn with OpenCV.
 uraft_add_cli_module(RespiratoryMotionCompensation
   SOURCES RespiratoryMotionCompensationReport.cxx
-  LIBRARIES URAFTCompensation URAFTTraining URAFTModuleSettings URAFTCommon URAFTPlotting opencv_core opencv_imgproc)
+  LIBRARIES URAFTCompensation URAFTTrainingData URAFTModuleSettings URAFTCommon URAFTPlotting opencv_core opencv_imgproc)
 
 if(BUILD_TESTING)
   # Runs the executable on simulated sequences and checks every output.

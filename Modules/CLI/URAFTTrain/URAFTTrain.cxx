@@ -2,13 +2,13 @@
 
 #include "URAFTTrainXMLDescription.h"
 #include "URAFTTrainingPlot.h"
+#include "URAFTTrainingSources.h"
 
 #include "uraftCommandLine.h"
+#include "uraftDistributedTraining.h"
 #include "uraftFlowEstimator.h"
 #include "uraftProgressReporter.h"
-#include "uraftSequenceIO.h"
 #include "uraftTrainer.h"
-#include "uraftTrainingData.h"
 
 #include <chrono>
 #include <ctime>
@@ -30,17 +30,13 @@ CurrentTime()
   return text.str();
 }
 
+/** What the model's metadata says of a run's data and settings. */
 std::string
-Describe(const cli::Arguments & a, const std::vector<std::string> & sequences, double simulatedShare)
+Describe(const cli::Arguments & a, const std::string & data)
 {
   std::ostringstream text;
-  text << "simulated pairs (share " << simulatedShare << ", lung+liver, random smooth deformations)";
-  for (const auto & sequence : sequences)
-  {
-    text << "; " << std::filesystem::path(sequence).filename().string();
-  }
-  text << "; steps " << a.GetInt("steps") << ", batch " << a.GetInt("batchSize") << ", crop " << a.GetInt("cropSize")
-       << ", seed " << a.GetInt("seed");
+  text << data << "; steps " << a.GetInt("steps") << ", batch " << a.GetInt("batchSize") << ", crop "
+       << a.GetInt("cropSize") << ", seed " << a.GetInt("seed");
   return text.str();
 }
 
@@ -63,53 +59,89 @@ void CheckArguments(const cli::Arguments & a)
   {
     throw cli::UsageError("--resume needs --checkpointDirectory");
   }
-}
-
-std::vector<std::string> SequencePaths(const cli::Arguments & a)
-{
-  return a.HasValue("trainingSequences") ? a.GetStringVector("trainingSequences") : std::vector<std::string>{};
-}
-
-/** The share of simulated pairs: all of them without recordings. */
-double SimulatedShare(const cli::Arguments & a)
-{
-  return SequencePaths(a).empty() ? 1.0 : a.GetDouble("simulatedFraction");
-}
-
-SimulatedPairOptions SimulatedPairs(const cli::Arguments & a)
-{
-  SimulatedPairOptions simulated;
-  simulated.size = a.GetInt("cropSize");
-  simulated.batchSize = a.GetInt("batchSize");
-  return simulated;
-}
-
-/** Simulated pairs mixed with pairs of frames of the recordings, in the shares the arguments give. */
-SampleSource TrainingPairs(const cli::Arguments & a)
-{
-  std::vector<ImageSequence> sequences;
-  for (const auto & path : SequencePaths(a))
+  if (a.HasValue("dataset") && a.HasValue("trainingSequences"))
   {
-    sequences.push_back(ReadSequence(path, 0.0, 2));
+    throw cli::UsageError("--dataset replaces --trainingSequences: give one of them");
   }
-  const double simulatedShare = SimulatedShare(a);
-  std::vector<std::pair<SampleSource, double>> sources;
-  if (simulatedShare > 0.0)
+  if (a.HasValue("exportDataset") == a.HasValue("outputModel"))
   {
-    sources.emplace_back(MakeSimulatedPairSource(SimulatedPairs(a)), simulatedShare);
+    throw cli::UsageError("give --outputModel to train, or --exportDataset to write the training pairs");
   }
-  if (!sequences.empty() && simulatedShare < 1.0)
+  if (a.HasValue("trainingPlot") && !CanPlotTraining())
   {
-    SequencePairOptions recorded;
-    recorded.size = a.GetInt("cropSize");
-    recorded.batchSize = a.GetInt("batchSize");
-    recorded.maximumFrameGap = a.GetInt("maximumFrameGap");
-    sources.emplace_back(MakeSequencePairSource(sequences, recorded), 1.0 - simulatedShare);
+    throw cli::UsageError("this network-only build draws no --trainingPlot (it needs OpenCV)");
   }
-  return MixSources(std::move(sources));
 }
 
-/** The initial model (or a fresh network of the variant), its metadata describing this run. */
+/** The torchrun variables, overridden by the flags given. */
+DistributedSettings
+Distributed(const cli::Arguments & a)
+{
+  auto settings = DistributedSettingsFromEnvironment();
+  if (a.HasValue("masterAddress"))
+  {
+    settings.masterAddress = a.GetString("masterAddress");
+  }
+  for (const auto & [flag, value] : { std::pair{ "masterPort", &settings.masterPort },
+                                      std::pair{ "worldSize", &settings.worldSize }, std::pair{ "rank", &settings.rank },
+                                      std::pair{ "localRank", &settings.localRank } })
+  {
+    if (a.HasValue(flag))
+    {
+      *value = static_cast<int>(a.GetInt(flag));
+    }
+  }
+  settings.timeout = std::chrono::seconds(a.GetInt("distributedTimeout"));
+  try
+  {
+    CheckDistributedSettings(settings);
+  }
+  catch (const std::invalid_argument & error)
+  {
+    throw cli::UsageError(error.what());
+  }
+  return settings;
+}
+
+/** --device, on the CUDA device of the local rank. */
+torch::Device
+TrainingDevice(const cli::Arguments & a, const DistributedSettings & distributed)
+{
+  const torch::Device device = ParseDevice(a.GetString("device"));
+  if (device.is_cpu())
+  {
+    return device;
+  }
+  if (distributed.localRank >= static_cast<int>(torch::cuda::device_count()))
+  {
+    throw std::runtime_error("--device cuda: local rank " + std::to_string(distributed.localRank) + " has no device (" +
+                             std::to_string(torch::cuda::device_count()) + " here)");
+  }
+  return torch::Device(torch::kCUDA, static_cast<torch::DeviceIndex>(distributed.localRank));
+}
+
+/** Pairs of an exported data set; its validation pairs, or as many as --validationPairs asks. */
+TrainingInputs
+DatasetInputs(const cli::Arguments & a)
+{
+  auto dataset = ReadTrainingDataset(a.GetString("dataset"));
+  TrainingInputs inputs;
+  try
+  {
+    inputs.pairs = MakeDatasetSource(dataset, RecordedPairs(a));
+  }
+  catch (const std::invalid_argument & error)
+  {
+    throw cli::UsageError(a.GetString("dataset") + ": " + error.what());
+  }
+  const auto count = std::min<std::size_t>(dataset.validation.size(), static_cast<std::size_t>(a.GetInt("validationPairs")));
+  inputs.validation.assign(dataset.validation.begin(), dataset.validation.begin() + static_cast<std::ptrdiff_t>(count));
+  inputs.description = "data set " + std::filesystem::path(a.GetString("dataset")).filename().string() + " (" +
+                       dataset.description + ")";
+  return inputs;
+}
+
+/** The initial model (or a fresh network of the variant), its metadata describing this run but its data. */
 Model InitialModel(const cli::Arguments & a)
 {
   Model model;
@@ -128,7 +160,7 @@ Model InitialModel(const cli::Arguments & a)
     model.network = RAFT(RAFTConfiguration::For(model.metadata.variant));
   }
   model.metadata.iterations = a.GetInt("modelIterations");
-  model.metadata.trainingData = Describe(a, SequencePaths(a), SimulatedShare(a)) + history;
+  model.metadata.trainingData = history; // after the run's own description, once its data are known
   model.metadata.projectVersion = "0.1.0";
   model.metadata.created = CurrentTime();
   return model;
@@ -145,6 +177,7 @@ TrainingOptions Options(const cli::Arguments & a)
   options.gradientClip = a.GetDouble("gradientClip");
   options.loss.smoothnessWeight = a.GetDouble("smoothnessWeight");
   options.loss.edgeAwareness = a.GetDouble("edgeAwareness");
+  options.loss.censusWeight = a.GetDouble("censusWeight");
   options.loss.cyclic = a.GetBool("cyclicLoss");
   options.perturbedStartFraction = a.GetDouble("perturbedStartFraction");
   options.perturbedStartAmplitude = a.GetDouble("perturbedStartAmplitude");
@@ -190,17 +223,43 @@ int DoIt(cli::Arguments & a)
 {
   CheckArguments(a);
   SetNumberOfThreads(a.GetInt("threads"));
-  const TrainingOptions options = Options(a);
+  if (a.HasValue("exportDataset"))
+  {
+    WriteTrainingDataset(ExportableDataset(a), a.GetString("exportDataset"));
+    return EXIT_SUCCESS;
+  }
+  const DistributedSettings distributed = Distributed(a);
+  TrainingOptions options = Options(a);
+  options.device = TrainingDevice(a, distributed);
   // In this order: the model's initialisation follows the seed, and the validation pairs follow the model.
-  SampleSource pairs = TrainingPairs(a);
-  Model model = InitialModel(a);
-  auto validationPairs = MakeSimulatedValidationSet(SimulatedPairs(a), a.GetInt("validationPairs"));
-  Trainer trainer(std::move(model), options, std::move(pairs), std::move(validationPairs));
+  Model model;
+  TrainingInputs inputs;
+  if (a.HasValue("dataset"))
+  {
+    inputs = DatasetInputs(a);
+    model = InitialModel(a);
+  }
+  else
+  {
+    inputs = RecordedAndSimulatedInputs(a, [&] { model = InitialModel(a); });
+  }
+  model.metadata.trainingData = Describe(a, inputs.description) + model.metadata.trainingData;
+  Trainer trainer(std::move(model), options, std::move(inputs.pairs), std::move(inputs.validation));
+  if (distributed.IsDistributed())
+  {
+    trainer.SetCommunicator(JoinProcessGroup(distributed));
+    std::cerr << "Rank " << distributed.rank << " of " << distributed.worldSize << " joined the run at "
+              << distributed.masterAddress << ':' << distributed.masterPort << '\n';
+  }
   if (a.GetBool("resume") && trainer.Resume())
   {
     std::cerr << "Resumed at step " << trainer.CompletedSteps() << '\n';
   }
   Train(trainer, options.steps);
+  if (!trainer.IsLeader())
+  {
+    return EXIT_SUCCESS; // rank 0 writes the model, the plot and the results
+  }
 
   const double validation = trainer.Validate();
   Model trained = trainer.GetModel();
@@ -217,6 +276,16 @@ int DoIt(cli::Arguments & a)
 }
 
 } // namespace
+
+uraft::SequencePairOptions
+RecordedPairs(const uraft::cli::Arguments & a)
+{
+  uraft::SequencePairOptions recorded;
+  recorded.size = a.GetInt("cropSize");
+  recorded.batchSize = a.GetInt("batchSize");
+  recorded.maximumFrameGap = a.GetInt("maximumFrameGap");
+  return recorded;
+}
 
 int
 main(int argc, char * argv[])

@@ -58,6 +58,28 @@
       <default>3</default>
       <constraints><minimum>1</minimum><maximum>50</maximum></constraints>
     </integer>
+    <file fileExtensions=".pt">
+      <name>dataset</name>
+      <label>Training data set</label>
+      <longflag>dataset</longflag>
+      <channel>input</channel>
+      <description><![CDATA[Trains on a data set written by --exportDataset in place of the sequences and the simulator (the only data of the network-only build)]]></description>
+    </file>
+    <file fileExtensions=".pt">
+      <name>exportDataset</name>
+      <label>Export data set</label>
+      <longflag>exportDataset</longflag>
+      <channel>output</channel>
+      <description><![CDATA[Writes the training pairs (the sequences, simulated pairs and validation pairs) as tensors to this file and trains nothing]]></description>
+    </file>
+    <integer>
+      <name>exportSimulatedPairs</name>
+      <label>Exported simulated pairs</label>
+      <longflag>exportSimulatedPairs</longflag>
+      <description><![CDATA[Simulated pairs written by --exportDataset (about 128 kB each at 128 px)]]></description>
+      <default>2048</default>
+      <constraints><minimum>0</minimum><maximum>1000000</maximum></constraints>
+    </integer>
   </parameters>
   <parameters>
     <label>Network and optimisation</label>
@@ -138,6 +160,14 @@
       <longflag>smoothnessWeight</longflag>
       <description><![CDATA[Weight of first-order flow smoothness relative to 1 - MS-SSIM]]></description>
       <default>0.05</default>
+      <constraints><minimum>0</minimum><maximum>100</maximum></constraints>
+    </double>
+    <double>
+      <name>censusWeight</name>
+      <label>Census weight</label>
+      <longflag>censusWeight</longflag>
+      <description><![CDATA[Weight of the census loss (UFlow's, robust to speckle and gain changes) beside MS-SSIM, on the pixels the flow keeps in the frame; 0 disables it]]></description>
+      <default>0</default>
       <constraints><minimum>0</minimum><maximum>100</maximum></constraints>
     </double>
     <double>
@@ -226,6 +256,61 @@
       <description><![CDATA[LibTorch threads; 0 uses every core]]></description>
       <default>0</default>
       <constraints><minimum>0</minimum><maximum>256</maximum></constraints>
+    </integer>
+    <string-enumeration>
+      <name>device</name>
+      <label>Device</label>
+      <longflag>device</longflag>
+      <description><![CDATA[Where the network trains: cpu, or cuda (the CUDA device of the local rank, where LibTorch has CUDA)]]></description>
+      <default>cpu</default>
+      <element>cpu</element>
+      <element>cuda</element>
+    </string-enumeration>
+  </parameters>
+  <parameters advanced="true">
+    <label>Distributed</label>
+    <description><![CDATA[Data-parallel training on LibTorch's c10d (Gloo); each flag overrides the torchrun variable named]]></description>
+    <string>
+      <name>masterAddress</name>
+      <label>Master address</label>
+      <longflag>masterAddress</longflag>
+      <description><![CDATA[Host of rank 0, which serves the rendezvous (MASTER_ADDR; 127.0.0.1 if unset)]]></description>
+    </string>
+    <integer>
+      <name>masterPort</name>
+      <label>Master port</label>
+      <longflag>masterPort</longflag>
+      <description><![CDATA[TCP port of the rendezvous (MASTER_PORT; 29500 if unset)]]></description>
+      <constraints><minimum>1</minimum><maximum>65535</maximum></constraints>
+    </integer>
+    <integer>
+      <name>worldSize</name>
+      <label>World size</label>
+      <longflag>worldSize</longflag>
+      <description><![CDATA[Processes in the run (WORLD_SIZE; 1, a single process, if unset)]]></description>
+      <constraints><minimum>1</minimum><maximum>4096</maximum></constraints>
+    </integer>
+    <integer>
+      <name>rank</name>
+      <label>Rank</label>
+      <longflag>rank</longflag>
+      <description><![CDATA[This process's rank, 0 to the world size - 1 (RANK)]]></description>
+      <constraints><minimum>0</minimum><maximum>4095</maximum></constraints>
+    </integer>
+    <integer>
+      <name>localRank</name>
+      <label>Local rank</label>
+      <longflag>localRank</longflag>
+      <description><![CDATA[This process's rank on its machine, which picks its CUDA device (LOCAL_RANK)]]></description>
+      <constraints><minimum>0</minimum><maximum>4095</maximum></constraints>
+    </integer>
+    <integer>
+      <name>distributedTimeout</name>
+      <label>Distributed timeout</label>
+      <longflag>distributedTimeout</longflag>
+      <description><![CDATA[Seconds a rank waits for its peers, at the rendezvous and at every gradient all-reduce, before it stops with an error]]></description>
+      <default>300</default>
+      <constraints><minimum>1</minimum><maximum>86400</maximum></constraints>
     </integer>
   </parameters>
   <parameters advanced="true">

@@ -1,0 +1,46 @@
+#ifndef uraftSequenceFrameReader_h
+#define uraftSequenceFrameReader_h
+
+#include "uraftImageTypes.h"
+
+#include "itkImageIOBase.h"
+
+#include <filesystem>
+#include <vector>
+
+namespace uraft
+{
+
+/** Reads a 2D+t sequence one frame at a time, so that a recording longer than memory can be processed: a PLUS
+ *  `.igs.mha` or a plain 3-D MetaImage or NRRD file. ITK's streamed reading reads only the frame's slice where the
+ *  file is uncompressed (PLUS writes it so), the whole file for each frame otherwise. Frames, geometry and time
+ *  stamps are those of ReadSequence. */
+class SequenceFrameReader
+{
+public:
+  /** Reads the header; `frameRate` > 0 overrides the file's timing. Throws std::runtime_error with a one-line
+   *  message for a missing, foreign, truncated or other than 3-D scalar file. */
+  explicit SequenceFrameReader(const std::filesystem::path & path, double frameRate = 0.0);
+
+  std::size_t NumberOfFrames() const { return m_Timestamps.size(); }
+  const std::vector<double> & Timestamps() const { return m_Timestamps; }
+  /** Whether the file stores 8-bit gray levels (as ImageSequence::fromUInt8). */
+  bool IsUInt8() const { return m_UInt8; }
+  /** Whether a frame costs its own slice only (uncompressed data). */
+  bool ReadsFrameByFrame() const { return m_Streamed; }
+
+  /** Frame `index` as a float image with the sequence's in-plane geometry; throws std::out_of_range past the end and
+   *  std::runtime_error when the file cannot be read. */
+  ImageType::Pointer ReadFrame(std::size_t index) const;
+
+private:
+  std::filesystem::path m_Path;
+  itk::ImageIOBase::Pointer m_IO;
+  std::vector<double> m_Timestamps;
+  bool m_UInt8 = false;
+  bool m_Streamed = false;
+};
+
+} // namespace uraft
+
+#endif
