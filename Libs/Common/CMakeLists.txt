@@ -7,6 +7,7 @@ if(URAFT_NETWORK_ONLY)
 endif()
 
 # Image types, single-image and sequence I/O, shared by all libraries and modules.
+find_package(ZLIB REQUIRED) # inflates compressed MetaImage sequences for reading frame by frame
 add_library(URAFTCommon STATIC
   src/uraftFrameWarp.cxx
   src/uraftImageTypes.cxx
@@ -18,7 +19,7 @@ target_include_directories(URAFTCommon PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
 target_link_libraries(URAFTCommon
   PUBLIC URAFTAtomicOutput ${ITK_LIBRARIES}
-  PRIVATE opencv_core opencv_imgproc opencv_videoio)
+  PRIVATE opencv_core opencv_imgproc opencv_videoio ZLIB::ZLIB)
 uraft_target_warnings(URAFTCommon)
 
 if(BUILD_TESTING)

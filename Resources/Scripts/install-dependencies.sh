@@ -12,6 +12,7 @@ packages=(
   libjemalloc-dev                 # allocator that keeps LibTorch's freed tensors for reuse
   libopenblas0-openmp             # optimised BLAS for LibTorch's matrix products (the default is the reference BLAS)
   libpugixml-dev                  # module descriptions
+  zlib1g-dev                      # inflating compressed PLUS sequences to read them frame by frame
   libopenigtlink-dev              # OpenIGTLink 1.11: live frames from a PLUS server, results to Slicer
   libgloo-dev                     # Gloo headers of LibTorch's c10d ProcessGroupGloo: data-parallel training
   libgtest-dev libgmock-dev libbenchmark-dev

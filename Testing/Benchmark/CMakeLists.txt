@@ -1,4 +1,5 @@
 # URAFTBenchmark: accuracy, speed and memory of U-RAFT and the classical baselines on data with exact ground truth.
+# URAFTStreamingBenchmark: peak memory of the compensation module against the length of the sequence.
 # URAFTMicroBenchmarks: Google Benchmark timings of the network's parts and of the refinements of its field (when
 # Google Benchmark is installed).
 find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc imgcodecs video)
@@ -36,6 +37,18 @@ add_test(NAME URAFTBenchmarkRecordingsSmoke
     -P ${CMAKE_CURRENT_SOURCE_DIR}/RunBenchmarkSmokeTest.cmake)
 set_tests_properties(URAFTBenchmarkRecordingsSmoke PROPERTIES LABELS "SharedData;benchmark" TIMEOUT 600
   SKIP_REGULAR_EXPRESSION "Skipped: No recordings")
+
+if(TARGET URAFTCompensation)
+  # URAFTStreamingBenchmark: peak memory of RespiratoryMotionCompensation against the sequence's length.
+  uraft_add_cli_module(URAFTStreamingBenchmark LIBRARIES URAFTSimulation URAFTCommon URAFTPlotting)
+  add_dependencies(URAFTStreamingBenchmark RespiratoryMotionCompensation)
+  add_test(NAME URAFTStreamingBenchmarkSmoke
+    COMMAND ${CMAKE_COMMAND}
+      -DBENCHMARK=$<TARGET_FILE:URAFTStreamingBenchmark>
+      -DOUTPUT=${CMAKE_CURRENT_BINARY_DIR}/smoke-streaming
+      -P ${CMAKE_CURRENT_SOURCE_DIR}/RunStreamingBenchmarkSmokeTest.cmake)
+  set_tests_properties(URAFTStreamingBenchmarkSmoke PROPERTIES LABELS "unit;benchmark" TIMEOUT 300)
+endif()
 
 if(benchmark_FOUND)
   add_executable(URAFTMicroBenchmarks URAFTMicroBenchmarks.cxx)

@@ -69,6 +69,8 @@ const std::map<std::string, std::map<std::string, std::string>> & ModuleSettings
         { "frames", "6" },
         { "size", "64" },
         { "memoryCurveSizes", "64,128" } } },
+    // Two tiny sequences: the defaults are thousands of full-size frames.
+    { "URAFTStreamingBenchmark", { { "frameCounts", "4,16" }, { "frameSize", "64,48" }, { "frameRate", "8" } } },
   };
   return settings;
 }

@@ -13,7 +13,9 @@ namespace uraft
 
 /** Reads a 2D+t sequence one frame at a time, so that a recording longer than memory can be processed: a PLUS
  *  `.igs.mha` or a plain 3-D MetaImage or NRRD file. ITK's streamed reading reads only the frame's slice where the
- *  file is uncompressed (PLUS writes it so), the whole file for each frame otherwise. Frames, geometry and time
+ *  data is uncompressed. ITK cannot stream compressed MetaImage data (PLUS's `CompressedData = True`): such a file is
+ *  first inflated, in one pass through zlib, to an uncompressed copy in the temporary folder, read frame by frame
+ *  and removed with the reader. Other compressed files cost the whole file for each frame. Frames, geometry and time
  *  stamps are those of ReadSequence. */
 class SequenceFrameReader
 {
@@ -21,12 +23,15 @@ public:
   /** Reads the header; `frameRate` > 0 overrides the file's timing. Throws std::runtime_error with a one-line
    *  message for a missing, foreign, truncated or other than 3-D scalar file. */
   explicit SequenceFrameReader(const std::filesystem::path & path, double frameRate = 0.0);
+  ~SequenceFrameReader();
+  SequenceFrameReader(const SequenceFrameReader &) = delete;
+  SequenceFrameReader & operator=(const SequenceFrameReader &) = delete;
 
   std::size_t NumberOfFrames() const { return m_Timestamps.size(); }
   const std::vector<double> & Timestamps() const { return m_Timestamps; }
   /** Whether the file stores 8-bit gray levels (as ImageSequence::fromUInt8). */
   bool IsUInt8() const { return m_UInt8; }
-  /** Whether a frame costs its own slice only (uncompressed data). */
+  /** Whether a frame costs its own slice only (uncompressed data, or a MetaImage inflated to a copy). */
   bool ReadsFrameByFrame() const { return m_Streamed; }
 
   /** Frame `index` as a float image with the sequence's in-plane geometry; throws std::out_of_range past the end and
@@ -34,7 +39,8 @@ public:
   ImageType::Pointer ReadFrame(std::size_t index) const;
 
 private:
-  std::filesystem::path m_Path;
+  std::filesystem::path m_Path;         ///< the file the frames are read from: the input, or its inflated copy
+  std::filesystem::path m_InflatedCopy; ///< the copy's folder, removed with the reader; empty without a copy
   itk::ImageIOBase::Pointer m_IO;
   std::vector<double> m_Timestamps;
   bool m_UInt8 = false;

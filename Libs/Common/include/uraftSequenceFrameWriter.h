@@ -11,34 +11,48 @@
 namespace uraft
 {
 
-/** Writes a 2D+t sequence one frame at a time, PLUS-style as WriteSequence does (`Seq_FrameNNNN_Timestamp` lines,
- *  third spacing the mean frame interval), so that memory holds one frame: each frame is pasted into an
- *  uncompressed MetaImage through ITK's streamed writing. The file appears at its path only on Commit(), complete;
- *  a writer destroyed before leaves nothing behind. */
+/** Writes a 2D+t sequence one frame at a time and in any order, PLUS-style as WriteSequence and
+ *  WriteDisplacementFieldSequence do (`Seq_FrameNNNN_Timestamp` lines, third spacing the mean frame interval), so
+ *  that memory holds one frame: each frame is pasted into its slice of an uncompressed MetaImage through ITK's
+ *  streamed writing. The file appears at its path only on Commit(), complete; a writer destroyed before leaves
+ *  nothing behind. */
 class SequenceFrameWriter
 {
 public:
-  /** A `.mha` file of as many frames as `timestamps`, on the grid of `geometry` (any frame of the sequence),
-   *  float or, with `asUInt8`, gray levels rounded and clamped to 0-255. Throws std::runtime_error naming the file
-   *  if it cannot be written. */
-  SequenceFrameWriter(const std::filesystem::path & path, const ImageType * geometry, std::vector<double> timestamps,
-                      bool asUInt8 = false);
+  /** What the file stores. */
+  enum class Pixel
+  {
+    Float,       ///< scalar frames as float
+    UInt8,       ///< scalar frames as gray levels rounded and clamped to 0-255
+    Displacement ///< displacement fields, 2-component float vectors (mm)
+  };
+
+  /** A `.mha` file of as many frames as `timestamps`, on the grid of `geometry` (any frame of the sequence).
+   *  Throws std::runtime_error naming the file if it cannot be written. */
+  SequenceFrameWriter(const std::filesystem::path & path, const itk::ImageBase<2> * geometry,
+                      std::vector<double> timestamps, Pixel pixel = Pixel::Float);
   ~SequenceFrameWriter();
   SequenceFrameWriter(const SequenceFrameWriter &) = delete;
   SequenceFrameWriter & operator=(const SequenceFrameWriter &) = delete;
 
-  /** Appends the next frame, which lies on the writer's grid. */
-  void WriteFrame(const ImageType * frame);
-  std::size_t FramesWritten() const { return m_Written; }
+  /** Frame `index`, a scalar image on the writer's grid (Pixel::Float or Pixel::UInt8). */
+  void WriteFrame(std::size_t index, const ImageType * frame);
+  /** Field `index`, on the writer's grid (Pixel::Displacement). */
+  void WriteField(std::size_t index, const DisplacementFieldType * field);
+  std::size_t FramesWritten() const { return m_Count; }
   /** Moves the file into place; throws std::logic_error unless every frame was written. */
   void Commit();
 
 private:
+  void CheckFrame(std::size_t index, const itk::ImageBase<2> * frame, bool displacement) const;
+  void Written(std::size_t index);
+
   std::unique_ptr<AtomicOutput> m_Output;
-  ImageType::ConstPointer m_Geometry;
+  ImageType::Pointer m_Geometry;
   std::vector<double> m_Timestamps;
-  bool m_UInt8 = false;
-  std::size_t m_Written = 0;
+  Pixel m_Pixel;
+  std::vector<bool> m_Written;
+  std::size_t m_Count = 0;
 };
 
 } // namespace uraft

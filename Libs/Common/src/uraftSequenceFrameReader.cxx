@@ -8,8 +8,14 @@
 #include "itkMetaImageIO.h"
 #include "itkNrrdImageIO.h"
 
+#include <zlib.h>
+
 #include <algorithm>
+#include <cstdlib>
+#include <fstream>
 #include <stdexcept>
+#include <string>
+#include <vector>
 
 namespace uraft
 {
@@ -40,6 +46,106 @@ ReadSlice(const std::filesystem::path & path, itk::ImageIOBase * io, std::size_t
   const TPixel * in = &slice->GetPixel(first);
   std::copy(in, in + pixels, frame->GetBufferPointer());
   return frame;
+}
+
+/** A new folder of its own in the temporary folder. */
+std::filesystem::path NewTemporaryFolder()
+{
+  std::string pattern = (std::filesystem::temp_directory_path() / "uraft-sequence-XXXXXX").string();
+  if (!::mkdtemp(pattern.data()))
+  {
+    throw std::runtime_error("cannot create a folder in " + std::filesystem::temp_directory_path().string());
+  }
+  return pattern;
+}
+
+/** Writes `path`, a MetaImage with compressed data, as an uncompressed MetaImage `copy` (the same header, its data
+ *  inflated by zlib in a single pass of bounded memory), and checks that it holds `bytes` bytes of data. */
+void InflateMetaImage(const std::filesystem::path & path, const std::filesystem::path & copy, std::size_t bytes)
+{
+  std::ifstream in(path, std::ios::binary);
+  std::ofstream out(copy, std::ios::binary);
+  // The header: "Key = value" lines up to ElementDataFile, after which LOCAL data starts.
+  std::filesystem::path dataFile;
+  for (std::string line; std::getline(in, line);)
+  {
+    const std::string key = line.substr(0, line.find_first_of(" =\r"));
+    if (key == "CompressedDataSize")
+    {
+      continue; // no longer true, and not needed
+    }
+    if (key == "CompressedData")
+    {
+      out << "CompressedData = False\n";
+      continue;
+    }
+    if (key == "ElementDataFile")
+    {
+      std::string value = line.substr(line.find('=') + 1);
+      value.erase(0, value.find_first_not_of(' '));
+      value.erase(value.find_last_not_of(" \r") + 1);
+      dataFile = value == "LOCAL" ? std::filesystem::path() : path.parent_path() / value;
+      out << "ElementDataFile = LOCAL\n";
+      break;
+    }
+    out << line << '\n';
+  }
+  std::ifstream external;
+  if (!dataFile.empty())
+  {
+    external.open(dataFile, std::ios::binary);
+  }
+  std::istream & data = dataFile.empty() ? static_cast<std::istream &>(in) : external;
+  if (!data)
+  {
+    throw std::runtime_error("cannot read the data of " + path.string());
+  }
+
+  z_stream stream{};
+  if (inflateInit2(&stream, 15 + 32) != Z_OK) // zlib or gzip, as MetaIO reads it
+  {
+    throw std::runtime_error("cannot inflate " + path.string() + ": zlib failed to start");
+  }
+  constexpr std::size_t Chunk = 1 << 20;
+  std::vector<unsigned char> input(Chunk);
+  std::vector<unsigned char> output(Chunk);
+  std::size_t written = 0;
+  int status = Z_OK;
+  while (status != Z_STREAM_END)
+  {
+    data.read(reinterpret_cast<char *>(input.data()), static_cast<std::streamsize>(Chunk));
+    stream.next_in = input.data();
+    stream.avail_in = static_cast<uInt>(data.gcount());
+    if (stream.avail_in == 0)
+    {
+      break; // the data ends before the stream does
+    }
+    do
+    {
+      stream.next_out = output.data();
+      stream.avail_out = static_cast<uInt>(Chunk);
+      status = inflate(&stream, Z_NO_FLUSH);
+      if (status != Z_OK && status != Z_STREAM_END && status != Z_BUF_ERROR)
+      {
+        inflateEnd(&stream);
+        throw std::runtime_error("cannot read " + path.string() + ": its compressed data is corrupt");
+      }
+      const std::size_t produced = Chunk - stream.avail_out;
+      out.write(reinterpret_cast<const char *>(output.data()), static_cast<std::streamsize>(produced));
+      written += produced;
+    } while (stream.avail_out == 0 && status != Z_STREAM_END);
+  }
+  inflateEnd(&stream);
+  out.close();
+  if (!out)
+  {
+    throw std::runtime_error("cannot inflate " + path.string() + " into " + copy.string() + " (is the disk full?)");
+  }
+  if (status != Z_STREAM_END || written != bytes)
+  {
+    throw std::runtime_error("cannot read " + path.string() + ": its compressed data is truncated (" +
+                             std::to_string(written) + " of " + std::to_string(bytes) + " bytes)");
+  }
 }
 
 } // namespace
@@ -86,6 +192,31 @@ SequenceFrameReader::SequenceFrameReader(const std::filesystem::path & path, dou
       m_Timestamps.push_back(static_cast<double>(k) * m_IO->GetSpacing(2));
     }
   }
+  if (!m_Streamed && dynamic_cast<itk::MetaImageIO *>(m_IO.GetPointer()))
+  {
+    m_InflatedCopy = NewTemporaryFolder();
+    try
+    {
+      m_Path = m_InflatedCopy / "sequence.mha";
+      InflateMetaImage(path, m_Path, static_cast<std::size_t>(m_IO->GetImageSizeInBytes()));
+      m_IO = itk::MetaImageIO::New();
+      m_IO->SetFileName(m_Path.string());
+      m_IO->ReadImageInformation();
+      m_Streamed = m_IO->CanStreamRead();
+    }
+    catch (const itk::ExceptionObject & exception)
+    {
+      std::error_code ignored;
+      std::filesystem::remove_all(m_InflatedCopy, ignored);
+      throw std::runtime_error("cannot read " + path.string() + ": " + console.Reason(exception.GetDescription()));
+    }
+    catch (...)
+    {
+      std::error_code ignored;
+      std::filesystem::remove_all(m_InflatedCopy, ignored);
+      throw;
+    }
+  }
   if (frameRate > 0.0)
   {
     const double start = m_Timestamps.front();
@@ -93,6 +224,15 @@ SequenceFrameReader::SequenceFrameReader(const std::filesystem::path & path, dou
     {
       m_Timestamps[k] = start + static_cast<double>(k) / frameRate;
     }
+  }
+}
+
+SequenceFrameReader::~SequenceFrameReader()
+{
+  if (!m_InflatedCopy.empty())
+  {
+    std::error_code ignored;
+    std::filesystem::remove_all(m_InflatedCopy, ignored);
   }
 }
 

@@ -1,10 +1,14 @@
 #include "uraftSequenceFrameReader.h"
 #include "uraftSequenceFrameWriter.h"
+#include "uraftImageIO.h"
 #include "uraftSequenceIO.h"
 
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdlib>
+#include <iterator>
+#include <string>
 #include <fstream>
 
 #include <unistd.h>
@@ -98,12 +102,77 @@ TEST(SequenceFrameStreaming, FramesReadOneByOneAreThoseOfTheWholeSequence)
     EXPECT_THROW(reader.ReadFrame(4), std::out_of_range);
   }
   EXPECT_TRUE(SequenceFrameReader(folder / "s.igs.mha").ReadsFrameByFrame());
-  EXPECT_FALSE(SequenceFrameReader(folder / "bytes.igs.mha").ReadsFrameByFrame()) << "compressed: read whole";
+  EXPECT_TRUE(SequenceFrameReader(folder / "bytes.igs.mha").ReadsFrameByFrame()) << "compressed: inflated to a copy";
   EXPECT_EQ(SequenceFrameReader(folder / "s.igs.mha", 10.0).Timestamps().back(), 345.627957123456 + 0.3);
   fs::remove_all(folder);
 }
 
-TEST(SequenceFrameStreaming, FramesWrittenOneByOneMakeTheFileWriteSequenceMakes)
+/** TMPDIR for one scope. */
+class TemporaryFolderScope
+{
+public:
+  explicit TemporaryFolderScope(const fs::path & folder)
+  {
+    const char * previous = std::getenv("TMPDIR");
+    m_Previous = previous ? previous : "";
+    fs::create_directories(folder);
+    ::setenv("TMPDIR", folder.c_str(), 1);
+  }
+  ~TemporaryFolderScope() { m_Previous.empty() ? ::unsetenv("TMPDIR") : ::setenv("TMPDIR", m_Previous.c_str(), 1); }
+
+private:
+  std::string m_Previous;
+};
+
+TEST(SequenceFrameStreaming, ACompressedSequenceIsInflatedToACopyRemovedWithTheReader)
+{
+  const auto folder = Folder("inflate");
+  const auto sequence = Sequence();
+  WriteSequence(sequence, folder / "bytes.igs.mha", /*asUInt8=*/true, /*compress=*/true);
+  const auto whole = ReadSequence(folder / "bytes.igs.mha");
+  const fs::path temporary = folder / "tmp";
+  const TemporaryFolderScope scope(temporary);
+  {
+    const SequenceFrameReader reader(folder / "bytes.igs.mha");
+    EXPECT_TRUE(reader.ReadsFrameByFrame());
+    EXPECT_FALSE(fs::is_empty(temporary)) << "no inflated copy";
+    for (const std::size_t k : { 3u, 0u, 2u })
+    {
+      ExpectSameFrame(reader.ReadFrame(k), whole.frames[k], 0.0);
+    }
+  }
+  EXPECT_TRUE(fs::is_empty(temporary)) << "the inflated copy outlived its reader";
+
+  // Compressed data cut short, or corrupted: a one-line error, and no copy left behind.
+  std::ifstream in(folder / "bytes.igs.mha", std::ios::binary);
+  const std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  const std::size_t data = bytes.find("ElementDataFile = LOCAL\n") + 24;
+  std::ofstream(folder / "cut.igs.mha", std::ios::binary) << bytes.substr(0, data + (bytes.size() - data) / 2);
+  std::string corrupt = bytes;
+  for (std::size_t i = data + 2; i < corrupt.size(); i += 3)
+  {
+    corrupt[i] = static_cast<char>(corrupt[i] ^ 0x5a);
+  }
+  std::ofstream(folder / "corrupt.igs.mha", std::ios::binary) << corrupt;
+  for (const auto * name : { "cut.igs.mha", "corrupt.igs.mha" })
+  {
+    try
+    {
+      const SequenceFrameReader reader(folder / name);
+      ADD_FAILURE() << name << " was read";
+    }
+    catch (const std::runtime_error & error)
+    {
+      const std::string message = error.what();
+      EXPECT_NE(message.find(name), std::string::npos) << message;
+      EXPECT_EQ(message.find('\n'), std::string::npos) << message;
+    }
+    EXPECT_TRUE(fs::is_empty(temporary)) << name << ": a copy was left behind";
+  }
+  fs::remove_all(folder);
+}
+
+TEST(SequenceFrameStreaming, FramesWrittenOneByOneInAnyOrderMakeTheFileWriteSequenceMakes)
 {
   const auto folder = Folder("write");
   const auto sequence = Sequence();
@@ -111,12 +180,14 @@ TEST(SequenceFrameStreaming, FramesWrittenOneByOneMakeTheFileWriteSequenceMakes)
   {
     const auto path = folder / (bytes ? "bytes.igs.mha" : "s.igs.mha");
     {
-      SequenceFrameWriter writer(path, sequence.frames.front(), sequence.timestamps, bytes);
-      for (const auto & frame : sequence.frames)
+      SequenceFrameWriter writer(path, sequence.frames.front(), sequence.timestamps,
+                                 bytes ? SequenceFrameWriter::Pixel::UInt8 : SequenceFrameWriter::Pixel::Float);
+      for (const std::size_t k : { 2, 0, 3, 1 }) // as a compensation's parallel runs finish them
       {
-        writer.WriteFrame(frame);
+        writer.WriteFrame(k, sequence.frames[k]);
         EXPECT_FALSE(fs::exists(path)) << "nothing at the path before Commit";
       }
+      EXPECT_THROW(writer.WriteFrame(1, sequence.frames[1]), std::logic_error) << "twice";
       writer.Commit();
     }
     const auto read = ReadSequence(path);
@@ -132,14 +203,55 @@ TEST(SequenceFrameStreaming, FramesWrittenOneByOneMakeTheFileWriteSequenceMakes)
   fs::remove_all(folder);
 }
 
+TEST(SequenceFrameStreaming, FieldsWrittenOneByOneMakeTheFileWriteDisplacementFieldSequenceMakes)
+{
+  const auto folder = Folder("fields");
+  const auto sequence = Sequence();
+  DisplacementFieldSequence fields;
+  fields.timestamps = sequence.timestamps;
+  for (std::size_t k = 0; k < sequence.frames.size(); ++k)
+  {
+    auto field = DisplacementFieldType::New();
+    field->CopyInformation(sequence.frames[k]);
+    field->SetRegions(sequence.frames[k]->GetLargestPossibleRegion());
+    field->Allocate();
+    VectorType u;
+    u[0] = 0.25f * static_cast<float>(k);
+    u[1] = -1.5f;
+    field->FillBuffer(u);
+    fields.fields.push_back(field);
+  }
+  const auto path = folder / "fields.mha";
+  {
+    SequenceFrameWriter writer(path, sequence.frames.front(), sequence.timestamps,
+                               SequenceFrameWriter::Pixel::Displacement);
+    EXPECT_THROW(writer.WriteFrame(0, sequence.frames[0]), std::logic_error) << "a scalar frame";
+    for (const std::size_t k : { 3, 1, 0, 2 })
+    {
+      writer.WriteField(k, fields.fields[k]);
+    }
+    writer.Commit();
+  }
+  const auto read = ReadDisplacementFieldSequence(path);
+  ASSERT_EQ(read.fields.size(), 4u);
+  EXPECT_EQ(read.timestamps, sequence.timestamps);
+  for (std::size_t k = 0; k < 4; ++k)
+  {
+    EXPECT_TRUE(SameGrid(read.fields[k], sequence.frames[k]));
+    EXPECT_EQ(read.fields[k]->GetPixel({ { 1, 2 } }), fields.fields[k]->GetPixel({ { 1, 2 } }));
+  }
+  fs::remove_all(folder);
+}
+
 TEST(SequenceFrameStreaming, AnUnfinishedWriterLeavesNothingAndBadInputIsRefused)
 {
   const auto folder = Folder("bad");
   const auto sequence = Sequence();
   {
     SequenceFrameWriter writer(folder / "s.igs.mha", sequence.frames.front(), sequence.timestamps);
-    writer.WriteFrame(sequence.frames[0]);
+    writer.WriteFrame(0, sequence.frames[0]);
     EXPECT_THROW(writer.Commit(), std::logic_error);
+    EXPECT_THROW(writer.WriteFrame(4, sequence.frames[0]), std::out_of_range);
   }
   EXPECT_TRUE(fs::is_empty(folder));
   EXPECT_THROW(SequenceFrameWriter(folder / "s.nrrd", sequence.frames.front(), sequence.timestamps), std::runtime_error);

@@ -84,7 +84,7 @@ TEST(SequenceIOSharedData, StreamsAPlusRecordingFrameByFrame)
   const auto whole = uraft::ReadSequence(path, 0.0, 2);
   const uraft::SequenceFrameReader reader(path);
   ASSERT_EQ(reader.NumberOfFrames(), whole.frames.size());
-  EXPECT_FALSE(reader.ReadsFrameByFrame()) << "PLUS compressed this recording: each frame reads the whole file";
+  EXPECT_TRUE(reader.ReadsFrameByFrame()) << "PLUS compressed this recording: it is read from an inflated copy";
   EXPECT_EQ(reader.Timestamps(), whole.timestamps);
   for (const std::size_t k : { std::size_t{ 0 }, std::size_t{ 50 }, whole.frames.size() - 1 })
   {

@@ -1,6 +1,7 @@
 #ifndef uraftMotionCompensation_h
 #define uraftMotionCompensation_h
 
+#include "uraftFrameSource.h"
 #include "uraftFrameWarp.h"
 #include "uraftImageTypes.h"
 #include "uraftMetricRegion.h"
@@ -39,13 +40,13 @@ struct CompensationParameters
    *  for the first frame of each run, see parallelFrames): respiratory motion changes little between frames, so this
    *  speeds up convergence and avoids local minima. */
   bool warmStart = true;
-  /** Register the compensated frames to the reference again to measure the residual motion. */
+  /** Register each compensated frame to the reference again to measure the residual motion. */
   bool computeResidual = true;
   /** The per-pixel confidence of every frame's field (RegistrationConfidence: a registration of the swapped pair,
    *  which doubles the registration's work). */
   bool computeConfidence = false;
-  /** Compute CompensationResult::dominantFrequencyMap (a spectrum per pixel; about 0.5 s for 240 frames of
-   *  256 x 256 on two cores); the rate and the sequence's spectrum are computed either way. */
+  /** Compute CompensationMeasures::dominantFrequencyMap (FrequencyMapAccumulator: running transforms of every
+   *  pixel, up to 256 MB); the rate and the sequence's spectrum are computed either way. */
   bool computeFrequencyMap = true;
   /** Pixels over which mean displacements and the respiratory signal are computed. */
   MetricRegion region;
@@ -110,12 +111,20 @@ struct MotionReduction
 /** Mean over the frames other than `referenceFrame` of per-frame values. */
 double MeanOverFrames(const std::vector<double> & perFrame, std::size_t referenceFrame);
 
-/** Everything CompensateRespiratoryMotion measures. */
-struct CompensationResult
+/** The frame a report shows: the one (other than the reference) with the largest mean displacement. */
+struct LargestMotionFrame
 {
-  DisplacementFieldSequence fields;         ///< u_i, reference grid, mm
-  ImageSequence compensated;                ///< frame_i warped by u_i onto the reference
-  DisplacementFieldSequence residualFields; ///< compensated frames registered to the reference (if computed)
+  std::size_t index = 0;
+  ImageType::ConstPointer reference;
+  ImageType::ConstPointer original;
+  ImageType::ConstPointer compensated;
+  ImageType::ConstPointer confidence; ///< null unless computeConfidence
+};
+
+/** Everything a compensation measures, without the sequences it produces. */
+struct CompensationMeasures
+{
+  std::vector<double> timestamps;             ///< s, of the input frames
   std::vector<double> meanDisplacementBefore; ///< per frame, mm
   std::vector<double> meanDisplacementAfter;  ///< per frame, mm (empty without residual)
   MotionReduction reduction;
@@ -127,18 +136,49 @@ struct CompensationResult
   double dominantFrequency = 0.0;           ///< Hz, 0 when not measurable
   ImageType::Pointer dominantFrequencyMap;  ///< Hz per pixel, reference grid (null unless computeFrequencyMap)
 
-  ImageSequence confidence;                 ///< per frame, in [0, 1], reference grid (empty unless computeConfidence)
   std::vector<double> meanConfidence;       ///< per frame, over the region (empty unless computeConfidence)
 
   itk::Point<double, 2> trackPoint;         ///< mm
   std::vector<double> trackedBefore;        ///< ||u_i(p)||, mm
   std::vector<double> trackedAfter;         ///< ||r_i(p)|| of the residual fields, mm (empty without residual)
+
+  LargestMotionFrame largestMotion;
 };
+
+/** Everything CompensateRespiratoryMotion measures and produces, in memory. */
+struct CompensationResult : CompensationMeasures
+{
+  DisplacementFieldSequence fields;         ///< u_i, reference grid, mm
+  ImageSequence compensated;                ///< frame_i warped by u_i onto the reference
+  DisplacementFieldSequence residualFields; ///< compensated frames registered to the reference (if computed)
+  ImageSequence confidence;                 ///< per frame, in [0, 1], reference grid (empty unless computeConfidence)
+};
+
+/** One frame's results, handed on as soon as they are computed. */
+struct CompensatedFrame
+{
+  std::size_t index = 0;
+  ImageType::ConstPointer original;
+  DisplacementFieldType::Pointer field;         ///< u_i, reference grid, mm
+  ImageType::Pointer compensated;               ///< frame_i warped by u_i
+  ImageType::Pointer confidence;                ///< null unless computeConfidence
+  DisplacementFieldType::Pointer residualField; ///< null unless computeResidual
+};
+/** Receives every frame's results, in any order, one call at a time. */
+using CompensatedFrameSink = std::function<void(const CompensatedFrame &)>;
 
 /** The whole respiratory motion compensation of a 2D+t sequence: registration of every frame to the reference,
  *  warping, residual registration, mean displacements before/after, respiratory signal and spectrum (rate in the
- *  physiological band), per-pixel dominant frequency and the displacement of the tracked point. Needs at least two
- *  frames on one grid and a positive frame rate; throws std::invalid_argument otherwise. */
+ *  physiological band), per-pixel dominant frequency and the displacement of the tracked point. Streams: each frame
+ *  is read, registered (in the runs and order of RegisterSequence), warped, measured and handed to `sink`, and
+ *  only the analysis's running sums (RespiratorySignalAccumulator, FrequencyMapAccumulator) outlive it, so that the
+ *  memory does not grow with the sequence. Needs at least two frames on one grid and a positive frame rate; throws
+ *  std::invalid_argument otherwise, before any registration. */
+CompensationMeasures CompensateRespiratoryMotion(const FrameSource & source, const CompensationParameters & parameters,
+                                                 const CompensatedFrameSink & sink,
+                                                 const CompensationProgressCallback & callback = {});
+
+/** The same for a sequence in memory, with every frame's results kept. */
 CompensationResult CompensateRespiratoryMotion(const ImageSequence & sequence, const CompensationParameters & parameters,
                                                const CompensationProgressCallback & callback = {});
 

@@ -92,9 +92,9 @@ enum class RespiratorySignalMethod
   MeanAxial
 };
 
-/** The respiratory signal of a field sequence (one value per field), over the region's pixels (on a regular
- *  sub-grid of at most 16384 pixels for large images). Throws std::invalid_argument for an empty sequence or
- *  fields on different grids. */
+/** The respiratory signal of a field sequence (one value per field), over the region's pixels on a regular sub-grid
+ *  (RespiratorySignalAccumulator, which gathers it one field at a time). Throws std::invalid_argument for an empty
+ *  sequence or fields on different grids. */
 std::vector<double> RespiratorySignal(const DisplacementFieldSequence & fields,
                                       RespiratorySignalMethod method = RespiratorySignalMethod::PrincipalComponent,
                                       const MetricRegion & region = {});
@@ -102,7 +102,9 @@ std::vector<double> RespiratorySignal(const DisplacementFieldSequence & fields,
 /** Per-pixel dominant frequency (Hz) of the motion: at every pixel, the displacement over time projected on its
  *  principal direction (the main eigenvector of its 2 x 2 temporal covariance), then ComputeSpectrum's peak in
  *  the respiratory band. Pixels whose motion has a standard deviation below `minimumMotion` mm, or without a
- *  peak, are 0. On the fields' grid. */
+ *  peak, are 0. On the fields' grid (FrequencyMapAccumulator, which gathers it one field at a time and analyses
+ *  large grids on a sub-grid). The fields' time stamps, where there is one per field, are resampled uniformly where
+ *  they are irregular. */
 ImageType::Pointer DominantFrequencyMap(const DisplacementFieldSequence & fields, double sampleRate,
                                         const SpectrumParameters & parameters = {}, double minimumMotion = 1e-3);
 

@@ -2,8 +2,10 @@
 
 #include "uraftFlowEstimator.h"
 #include "uraftForwardBackwardConfidence.h"
+#include "uraftFrequencyMapAccumulator.h"
 #include "uraftImageIO.h"
 #include "uraftRegistrationMetrics.h"
+#include "uraftRespiratorySignalAccumulator.h"
 
 #include "itkImageRegionConstIterator.h"
 #include "itkImageRegionIterator.h"
@@ -15,6 +17,7 @@
 #include <cmath>
 #include <future>
 #include <mutex>
+#include <optional>
 #include <sstream>
 #include <stdexcept>
 #include <thread>
@@ -105,31 +108,22 @@ void CheckSequence(const ImageSequence & sequence, std::size_t referenceFrame)
   }
 }
 
-} // namespace
+/** A frame registered by one of RegisterInRuns's runs, on that run's thread, with that run's copy of the method. */
+using RegisteredFrame = std::function<void(std::size_t index, const ImageType * frame,
+                                           const DisplacementFieldType::Pointer & field, RegistrationMethod & runMethod)>;
 
-DisplacementFieldSequence RegisterSequence(const ImageSequence & sequence, const CompensationParameters & parameters,
-                                           const std::function<void(std::size_t, std::size_t)> & callback)
+/** Registers every frame but the reference to it, outward from the reference (after it, then before it), so that
+ *  each frame's neighbour towards the reference is registered before it; in ParallelFrames runs at once, run r the
+ *  frames order[r * size / runs, (r + 1) * size / runs), each but the first from its predecessor's field (with
+ *  warmStart). Hands every field to `registered` on its run's thread; a failure stops the other runs after their
+ *  current frame and reaches the caller. Only each run's last field is kept. */
+void RegisterInRuns(const FrameSource & source, RegistrationMethod & method, const CompensationParameters & parameters,
+                    const RegisteredFrame & registered)
 {
-  CheckSequence(sequence, parameters.referenceFrame);
-  const auto method = CreateRegistrationMethod(parameters.method, parameters.registration);
-  return RegisterSequence(sequence, *method, parameters, callback);
-}
-
-DisplacementFieldSequence RegisterSequence(const ImageSequence & sequence, RegistrationMethod & method,
-                                           const CompensationParameters & parameters,
-                                           const std::function<void(std::size_t, std::size_t)> & callback)
-{
-  CheckSequence(sequence, parameters.referenceFrame);
-  const std::size_t n = sequence.frames.size();
+  const std::size_t n = source.NumberOfFrames();
   const std::size_t ref = parameters.referenceFrame;
-  const ImageType * reference = sequence.frames[ref];
+  const ImageType::ConstPointer reference = source.Frame(ref);
 
-  DisplacementFieldSequence result;
-  result.fields.resize(n);
-  result.timestamps = sequence.timestamps;
-  result.fields[ref] = ZeroField(reference);
-
-  // Outward from the reference, so that each frame's neighbour towards the reference is already registered.
   std::vector<std::size_t> order;
   for (std::size_t i = ref + 1; i < n; ++i)
   {
@@ -139,33 +133,32 @@ DisplacementFieldSequence RegisterSequence(const ImageSequence & sequence, Regis
   {
     order.push_back(i);
   }
+  if (order.empty())
+  {
+    return;
+  }
 
-  // Run r registers order[r * size / runs, (r + 1) * size / runs) in order, each frame from its predecessor's field.
   const std::size_t runs = std::max<std::size_t>(1, std::min(order.size(), ParallelFrames(parameters, method)));
-  std::mutex progressLock;
-  std::size_t done = 0;
   std::atomic<bool> failed{ false };
   auto registerRun = [&](RegistrationMethod & runMethod, std::size_t run) {
     const std::size_t begin = run * order.size() / runs;
     const std::size_t end = (run + 1) * order.size() / runs;
+    DisplacementFieldType::Pointer previous;
     for (std::size_t k = begin; k < end && !failed; ++k)
     {
       const std::size_t i = order[k];
       const std::size_t neighbour = i > ref ? i - 1 : i + 1;
       const bool warm = parameters.warmStart && k > begin && order[k - 1] == neighbour;
-      result.fields[i] =
-        runMethod.Register(reference, sequence.frames[i], warm ? result.fields[neighbour].GetPointer() : nullptr);
-      if (callback)
-      {
-        const std::lock_guard<std::mutex> lock(progressLock);
-        callback(++done, order.size());
-      }
+      const ImageType::ConstPointer frame = source.Frame(i);
+      DisplacementFieldType::Pointer field = runMethod.Register(reference, frame, warm ? previous.GetPointer() : nullptr);
+      registered(i, frame, field, runMethod);
+      previous = field;
     }
   };
   if (runs <= 1)
   {
     registerRun(method, 0);
-    return result;
+    return;
   }
 
   const int threadsPerRun = std::max(1, AvailableThreads(parameters) / static_cast<int>(runs));
@@ -186,6 +179,39 @@ DisplacementFieldSequence RegisterSequence(const ImageSequence & sequence, Regis
       throw;
     }
   });
+}
+
+} // namespace
+
+DisplacementFieldSequence RegisterSequence(const ImageSequence & sequence, const CompensationParameters & parameters,
+                                           const std::function<void(std::size_t, std::size_t)> & callback)
+{
+  CheckSequence(sequence, parameters.referenceFrame);
+  const auto method = CreateRegistrationMethod(parameters.method, parameters.registration);
+  return RegisterSequence(sequence, *method, parameters, callback);
+}
+
+DisplacementFieldSequence RegisterSequence(const ImageSequence & sequence, RegistrationMethod & method,
+                                           const CompensationParameters & parameters,
+                                           const std::function<void(std::size_t, std::size_t)> & callback)
+{
+  CheckSequence(sequence, parameters.referenceFrame);
+  DisplacementFieldSequence result;
+  result.fields.resize(sequence.frames.size());
+  result.timestamps = sequence.timestamps;
+  result.fields[parameters.referenceFrame] = ZeroField(sequence.frames[parameters.referenceFrame]);
+  std::mutex lock;
+  std::size_t done = 0;
+  RegisterInRuns(InMemoryFrameSource(sequence), method, parameters,
+                 [&](std::size_t index, const ImageType *, const DisplacementFieldType::Pointer & field,
+                     RegistrationMethod &) {
+                   result.fields[index] = field;
+                   if (callback)
+                   {
+                     const std::lock_guard<std::mutex> guard(lock);
+                     callback(++done, sequence.frames.size() - 1);
+                   }
+                 });
   return result;
 }
 
@@ -234,21 +260,32 @@ itk::Point<double, 2> GridCentre(const itk::ImageBase<2> * grid)
   return point;
 }
 
+namespace
+{
+
+/** ||u(p)|| at a physical point (linear interpolation); throws std::invalid_argument outside the field's grid. */
+double PointDisplacement(const DisplacementFieldType * field, const itk::Point<double, 2> & point)
+{
+  auto interpolator = itk::VectorLinearInterpolateImageFunction<DisplacementFieldType, double>::New();
+  interpolator->SetInputImage(field);
+  if (!interpolator->IsInsideBuffer(point))
+  {
+    std::ostringstream message;
+    message << "the point (" << point[0] << ", " << point[1] << ") mm lies outside the image";
+    throw std::invalid_argument(message.str());
+  }
+  return interpolator->Evaluate(point).GetNorm();
+}
+
+} // namespace
+
 std::vector<double> PointDisplacementCurve(const DisplacementFieldSequence & fields, const itk::Point<double, 2> & point)
 {
   std::vector<double> curve;
   curve.reserve(fields.fields.size());
   for (const auto & field : fields.fields)
   {
-    auto interpolator = itk::VectorLinearInterpolateImageFunction<DisplacementFieldType, double>::New();
-    interpolator->SetInputImage(field);
-    if (!interpolator->IsInsideBuffer(point))
-    {
-      std::ostringstream message;
-      message << "the point (" << point[0] << ", " << point[1] << ") mm lies outside the image";
-      throw std::invalid_argument(message.str());
-    }
-    curve.push_back(interpolator->Evaluate(point).GetNorm());
+    curve.push_back(PointDisplacement(field, point));
   }
   return curve;
 }
@@ -271,28 +308,31 @@ double MeanOverFrames(const std::vector<double> & perFrame, std::size_t referenc
 namespace
 {
 
-/** Reports the overall progress of CompensateRespiratoryMotion: registration and residual registration share its
- *  first part equally, the analysis takes the rest. */
+/** Reports the overall progress of CompensateRespiratoryMotion: the frames' registrations and residual
+ *  registrations share its first part, the analysis takes the rest. */
 class CompensationProgressReport
 {
 public:
-  CompensationProgressReport(const CompensationProgressCallback & callback, bool residual)
+  CompensationProgressReport(const CompensationProgressCallback & callback, std::size_t frames, bool residual)
     : m_Callback(callback)
-    , m_RegistrationShare(residual ? 0.48 : 0.9)
+    , m_Frames(frames)
+    , m_Steps(frames * (residual ? 2 : 1))
   {}
 
-  /** Progress of a registering stage (Registration or Residual), `done` of `total` frames. */
-  void Frames(CompensationProgress::Stage stage, std::size_t done, std::size_t total) const
+  /** One more frame finished `stage` (Registration or Residual); `stage` with no frame done when `done` is 0. */
+  void Frames(CompensationProgress::Stage stage, std::size_t done)
   {
-    const double start = stage == CompensationProgress::Stage::Residual ? m_RegistrationShare : 0.0;
-    Report(stage, done, total, start + m_RegistrationShare * static_cast<double>(done) / static_cast<double>(total));
+    m_StepsDone += done > 0 ? 1 : 0;
+    Report(stage, done, m_Frames, FrameShare * static_cast<double>(m_StepsDone) / static_cast<double>(m_Steps));
   }
   void Analysis(bool finished) const
   {
-    Report(CompensationProgress::Stage::Analysis, finished ? 1 : 0, 1, finished ? 1.0 : 2.0 * m_RegistrationShare);
+    Report(CompensationProgress::Stage::Analysis, finished ? 1 : 0, 1, finished ? 1.0 : FrameShare);
   }
 
 private:
+  static constexpr double FrameShare = 0.96;
+
   void Report(CompensationProgress::Stage stage, std::size_t done, std::size_t total, double fraction) const
   {
     if (m_Callback)
@@ -307,140 +347,293 @@ private:
   }
 
   const CompensationProgressCallback & m_Callback;
-  double m_RegistrationShare;
+  std::size_t m_Frames;
+  std::size_t m_Steps;
+  std::size_t m_StepsDone = 0;
 };
 
-/** Refuses a sequence, frame rate or tracked point the compensation cannot use, before any registration; sets the
- *  result's frame rate and tracked point. */
-void CheckCompensationInput(const ImageSequence & sequence, const CompensationParameters & parameters,
-                            CompensationResult & result)
+/** Refuses a sequence, frame rate or tracked point the compensation cannot use, before any registration; returns the
+ *  measures with their frame rate, time stamps and tracked point set, and their per-frame vectors sized. */
+CompensationMeasures CheckCompensationInput(const FrameSource & source, const CompensationParameters & parameters)
 {
-  CheckSequence(sequence, parameters.referenceFrame);
-  const std::size_t n = sequence.frames.size();
+  const std::size_t n = source.NumberOfFrames();
+  if (n == 0)
+  {
+    throw std::invalid_argument("the sequence has no frame");
+  }
+  if (parameters.referenceFrame >= n)
+  {
+    throw std::invalid_argument("reference frame " + std::to_string(parameters.referenceFrame) +
+                                " is out of range (the sequence has " + std::to_string(n) + " frames, 0 to " +
+                                std::to_string(n - 1) + ")");
+  }
   if (n < 2)
   {
     throw std::invalid_argument("motion compensation needs a sequence of at least 2 frames (this one has 1)");
   }
-  if (sequence.timestamps.size() != n)
+  if (source.Timestamps().size() != n)
   {
     throw std::invalid_argument("the sequence needs one time stamp per frame");
   }
-  result.frameRate = parameters.frameRate > 0.0 ? parameters.frameRate : sequence.FrameRate();
-  if (!(result.frameRate > 0.0) || !std::isfinite(result.frameRate))
+  CompensationMeasures measures;
+  measures.timestamps = source.Timestamps();
+  ImageSequence timing;
+  timing.timestamps = source.Timestamps();
+  measures.frameRate = parameters.frameRate > 0.0 ? parameters.frameRate : timing.FrameRate();
+  if (!(measures.frameRate > 0.0) || !std::isfinite(measures.frameRate))
   {
     throw std::invalid_argument("the frame rate must be positive (check the time stamps or give a frame rate)");
   }
-  const ImageType * reference = sequence.frames[parameters.referenceFrame];
-  result.trackPoint = parameters.trackPoint ? *parameters.trackPoint : GridCentre(reference);
-  DisplacementFieldSequence probe;
-  probe.fields.push_back(ZeroField(reference));
-  PointDisplacementCurve(probe, result.trackPoint); // throws for a point outside the image
-}
-
-/** The compensated frames registered to the reference again: the motion compensation left. */
-void MeasureResidual(RegistrationMethod & method, const CompensationParameters & parameters,
-                     const CompensationProgressReport & progress, CompensationResult & result)
-{
-  CompensationParameters residual = parameters;
-  residual.warmStart = false; // the residual is small and not smooth in time: every frame starts from zero
-  const std::size_t n = result.compensated.frames.size();
-  progress.Frames(CompensationProgress::Stage::Residual, 0, n - 1);
-  result.residualFields = RegisterSequence(result.compensated, method, residual, [&](std::size_t done, std::size_t total) {
-    progress.Frames(CompensationProgress::Stage::Residual, done, total);
-  });
-  result.meanDisplacementAfter = MeanDisplacementPerFrame(result.residualFields, parameters.region);
-  result.reduction.after = MeanOverFrames(result.meanDisplacementAfter, parameters.referenceFrame);
-  result.reduction.reductionPercent =
-    result.reduction.before > 0.0 ? 100.0 * (1.0 - result.reduction.after / result.reduction.before) : 0.0;
-  result.trackedAfter = PointDisplacementCurve(result.residualFields, result.trackPoint);
-}
-
-/** Every field's confidence (RegistrationConfidence) and its mean over the region; the reference's is 1. */
-void MeasureConfidence(const ImageSequence & sequence, RegistrationMethod & method,
-                       const CompensationParameters & parameters, CompensationResult & result)
-{
-  const ImageType * reference = sequence.frames[parameters.referenceFrame];
-  result.confidence.timestamps = sequence.timestamps;
-  for (std::size_t i = 0; i < sequence.frames.size(); ++i)
+  const ImageType::ConstPointer reference = source.Frame(parameters.referenceFrame);
+  measures.trackPoint = parameters.trackPoint ? *parameters.trackPoint : GridCentre(reference);
+  PointDisplacement(ZeroField(reference), measures.trackPoint); // throws for a point outside the image
+  measures.meanDisplacementBefore.assign(n, 0.0);
+  measures.trackedBefore.assign(n, 0.0);
+  if (parameters.computeResidual)
   {
-    ImageType::Pointer confidence;
-    if (i == parameters.referenceFrame)
+    measures.meanDisplacementAfter.assign(n, 0.0);
+    measures.trackedAfter.assign(n, 0.0);
+  }
+  if (parameters.computeConfidence)
+  {
+    measures.meanConfidence.assign(n, 1.0);
+  }
+  return measures;
+}
+
+/** A frame's results: its field's, its compensation's and its residual's measures, and what the sink receives. */
+struct FrameWork
+{
+  CompensatedFrame frame;
+  double meanBefore = 0.0;
+  double trackedBefore = 0.0;
+  double meanAfter = 0.0;
+  double trackedAfter = 0.0;
+  double meanConfidence = 1.0;
+};
+
+/** Warps frame `index` with its field, and measures it, its confidence and its residual as asked. */
+FrameWork CompensateFrame(std::size_t index, const ImageType * reference, const ImageType * original,
+                          DisplacementFieldType::Pointer field, RegistrationMethod & method,
+                          const CompensationParameters & parameters, const itk::Point<double, 2> & trackPoint)
+{
+  FrameWork work;
+  CompensatedFrame & frame = work.frame;
+  frame.index = index;
+  frame.original = original;
+  frame.field = field;
+  frame.compensated = WarpFrame(original, field, 1);
+  work.meanBefore = MeanDisplacementMagnitude(field, parameters.region);
+  work.trackedBefore = PointDisplacement(field, trackPoint);
+  const bool isReference = index == parameters.referenceFrame;
+  if (parameters.computeConfidence)
+  {
+    if (isReference)
     {
-      confidence = ImageType::New();
-      confidence->CopyInformation(reference);
-      confidence->SetRegions(reference->GetLargestPossibleRegion());
-      confidence->Allocate();
-      confidence->FillBuffer(1.0f);
+      frame.confidence = ImageType::New();
+      frame.confidence->CopyInformation(reference);
+      frame.confidence->SetRegions(reference->GetLargestPossibleRegion());
+      frame.confidence->Allocate();
+      frame.confidence->FillBuffer(1.0f);
     }
     else
     {
-      confidence = RegistrationConfidence(method, reference, sequence.frames[i], result.fields.fields[i]);
+      frame.confidence = RegistrationConfidence(method, reference, original, field);
     }
-    result.meanConfidence.push_back(MeanValue(confidence, parameters.region));
-    result.confidence.frames.push_back(confidence);
+    work.meanConfidence = MeanValue(frame.confidence, parameters.region);
   }
+  if (parameters.computeResidual)
+  {
+    // The residual is small and not smooth in time: every frame starts from zero.
+    frame.residualField =
+      isReference ? ZeroField(reference) : method.Register(reference, frame.compensated, nullptr);
+    work.meanAfter = MeanDisplacementMagnitude(frame.residualField, parameters.region);
+    work.trackedAfter = PointDisplacement(frame.residualField, trackPoint);
+  }
+  return work;
 }
 
-/** The respiratory signal of the fields, its spectrum and rate, and the per-pixel dominant frequency. */
-void AnalyseRespiration(const ImageSequence & sequence, const CompensationParameters & parameters,
-                        CompensationResult & result)
+/** What the frames leave behind: their measures, the analysis's running sums and the report's frame. */
+class CompensationGatherer
 {
-  result.respiratorySignal = RespiratorySignal(result.fields, parameters.signalMethod, parameters.region);
-  std::vector<double> uniform = result.respiratorySignal;
-  if (parameters.frameRate <= 0.0 && NeedsUniformResampling(sequence.timestamps, result.frameRate))
+public:
+  CompensationGatherer(const FrameSource & source, const CompensationParameters & parameters,
+                       CompensationMeasures & measures, const ImageType * reference)
+    : m_Parameters(parameters)
+    , m_Measures(measures)
+    , m_Reference(reference)
+    , m_Grid(ZeroField(reference))
+    , m_Signal(m_Grid, source.NumberOfFrames(), parameters.signalMethod, parameters.region)
   {
-    uniform = ResampleUniformly(sequence.timestamps, result.respiratorySignal, result.frameRate);
-  }
-  result.spectrum = ComputeSpectrum(uniform, result.frameRate, parameters.spectrum);
-  result.respirationRate = result.spectrum.Rate();
-  result.dominantFrequency = result.spectrum.peakFound ? result.spectrum.peakFrequency : 0.0;
-  if (parameters.computeFrequencyMap)
-  {
-    DisplacementFieldSequence analysed = result.fields;
-    if (parameters.frameRate > 0.0)
+    if (parameters.computeFrequencyMap)
     {
-      analysed.timestamps.clear(); // an explicit frame rate overrides the time stamps: samples are uniform
+      // An explicit frame rate overrides the time stamps: the samples are uniform.
+      m_Map.emplace(reference, source.NumberOfFrames(),
+                    parameters.frameRate > 0.0 ? std::vector<double>() : source.Timestamps(), measures.frameRate,
+                    parameters.spectrum);
     }
-    result.dominantFrequencyMap = DominantFrequencyMap(analysed, result.frameRate, parameters.spectrum);
   }
-}
+
+  void Add(const FrameWork & work)
+  {
+    const std::size_t i = work.frame.index;
+    m_Measures.meanDisplacementBefore[i] = work.meanBefore;
+    m_Measures.trackedBefore[i] = work.trackedBefore;
+    if (m_Parameters.computeResidual)
+    {
+      m_Measures.meanDisplacementAfter[i] = work.meanAfter;
+      m_Measures.trackedAfter[i] = work.trackedAfter;
+    }
+    if (m_Parameters.computeConfidence)
+    {
+      m_Measures.meanConfidence[i] = work.meanConfidence;
+    }
+    m_Signal.Add(i, work.frame.field);
+    if (m_Map)
+    {
+      m_Map->Add(i, work.frame.field);
+    }
+    // The report's frame: the largest mean displacement, the first such frame on a tie.
+    LargestMotionFrame & largest = m_Measures.largestMotion;
+    const bool better = !largest.original || work.meanBefore > m_LargestMotion ||
+                        (work.meanBefore == m_LargestMotion && i < largest.index);
+    if (i != m_Parameters.referenceFrame && better)
+    {
+      m_LargestMotion = work.meanBefore;
+      largest.index = i;
+      largest.reference = m_Reference;
+      largest.original = work.frame.original;
+      largest.compensated = work.frame.compensated.GetPointer();
+      largest.confidence = work.frame.confidence.GetPointer();
+    }
+  }
+
+  /** The respiratory signal of the fields, its spectrum and rate, the per-pixel dominant frequency and the motion
+   *  reduction. */
+  void Analyse(const std::vector<double> & timestamps)
+  {
+    CompensationMeasures & m = m_Measures;
+    const std::size_t ref = m_Parameters.referenceFrame;
+    m.reduction.before = MeanOverFrames(m.meanDisplacementBefore, ref);
+    if (m_Parameters.computeResidual)
+    {
+      m.reduction.after = MeanOverFrames(m.meanDisplacementAfter, ref);
+      m.reduction.reductionPercent =
+        m.reduction.before > 0.0 ? 100.0 * (1.0 - m.reduction.after / m.reduction.before) : 0.0;
+    }
+    m.respiratorySignal = m_Signal.Signal();
+    std::vector<double> uniform = m.respiratorySignal;
+    if (m_Parameters.frameRate <= 0.0 && NeedsUniformResampling(timestamps, m.frameRate))
+    {
+      uniform = ResampleUniformly(timestamps, m.respiratorySignal, m.frameRate);
+    }
+    m.spectrum = ComputeSpectrum(uniform, m.frameRate, m_Parameters.spectrum);
+    m.respirationRate = m.spectrum.Rate();
+    m.dominantFrequency = m.spectrum.peakFound ? m.spectrum.peakFrequency : 0.0;
+    if (m_Map)
+    {
+      m.dominantFrequencyMap = m_Map->Map();
+    }
+  }
+
+  const DisplacementFieldType * Grid() const { return m_Grid; }
+
+private:
+  const CompensationParameters & m_Parameters;
+  CompensationMeasures & m_Measures;
+  ImageType::ConstPointer m_Reference;
+  DisplacementFieldType::Pointer m_Grid;
+  RespiratorySignalAccumulator m_Signal;
+  std::optional<FrequencyMapAccumulator> m_Map;
+  double m_LargestMotion = 0.0;
+};
 
 } // namespace
+
+CompensationMeasures CompensateRespiratoryMotion(const FrameSource & source, const CompensationParameters & parameters,
+                                                 const CompensatedFrameSink & sink,
+                                                 const CompensationProgressCallback & callback)
+{
+  CompensationMeasures measures = CheckCompensationInput(source, parameters);
+  const ImageType::ConstPointer reference = source.Frame(parameters.referenceFrame);
+
+  // Load: one method (one network) for the registration and the residual registration.
+  const auto method = CreateRegistrationMethod(parameters.method, parameters.registration);
+  CompensationGatherer gatherer(source, parameters, measures, reference);
+  CompensationProgressReport progress(callback, source.NumberOfFrames() - 1, parameters.computeResidual);
+  progress.Frames(CompensationProgress::Stage::Registration, 0);
+
+  std::mutex lock;
+  auto finish = [&](const FrameWork & work) {
+    gatherer.Add(work);
+    if (sink)
+    {
+      sink(work.frame);
+    }
+  };
+  {
+    const std::lock_guard<std::mutex> guard(lock);
+    finish(CompensateFrame(parameters.referenceFrame, reference, reference, ZeroField(reference), *method, parameters,
+                           measures.trackPoint));
+  }
+  std::size_t registered = 0;
+  RegisterInRuns(source, *method, parameters,
+                 [&](std::size_t index, const ImageType * frame, const DisplacementFieldType::Pointer & field,
+                     RegistrationMethod & runMethod) {
+                   const FrameWork work =
+                     CompensateFrame(index, reference, frame, field, runMethod, parameters, measures.trackPoint);
+                   const std::lock_guard<std::mutex> guard(lock);
+                   finish(work);
+                   ++registered;
+                   progress.Frames(CompensationProgress::Stage::Registration, registered);
+                   if (parameters.computeResidual)
+                   {
+                     progress.Frames(CompensationProgress::Stage::Residual, registered);
+                   }
+                 });
+
+  progress.Analysis(false);
+  gatherer.Analyse(source.Timestamps());
+  progress.Analysis(true);
+  return measures;
+}
 
 CompensationResult CompensateRespiratoryMotion(const ImageSequence & sequence, const CompensationParameters & parameters,
                                                const CompensationProgressCallback & callback)
 {
+  CheckSequence(sequence, parameters.referenceFrame);
+  const std::size_t n = sequence.frames.size();
   CompensationResult result;
-  CheckCompensationInput(sequence, parameters, result);
-
-  // Load: one method (one network) for the registration and the residual registration.
-  const auto method = CreateRegistrationMethod(parameters.method, parameters.registration);
-  const CompensationProgressReport progress(callback, parameters.computeResidual);
-
-  // Register every frame to the reference.
-  progress.Frames(CompensationProgress::Stage::Registration, 0, sequence.frames.size() - 1);
-  result.fields = RegisterSequence(sequence, *method, parameters, [&](std::size_t done, std::size_t total) {
-    progress.Frames(CompensationProgress::Stage::Registration, done, total);
-  });
-
-  // Warp, and measure the motion the fields found, and how far each field can be trusted.
-  result.compensated = WarpSequence(sequence, result.fields);
-  if (parameters.computeConfidence)
-  {
-    MeasureConfidence(sequence, *method, parameters, result);
-  }
-  result.meanDisplacementBefore = MeanDisplacementPerFrame(result.fields, parameters.region);
-  result.reduction.before = MeanOverFrames(result.meanDisplacementBefore, parameters.referenceFrame);
-  result.trackedBefore = PointDisplacementCurve(result.fields, result.trackPoint);
-
+  result.fields.fields.resize(n);
+  result.fields.timestamps = sequence.timestamps;
+  result.compensated.frames.resize(n);
+  result.compensated.timestamps = sequence.timestamps;
+  result.compensated.fromUInt8 = sequence.fromUInt8;
   if (parameters.computeResidual)
   {
-    MeasureResidual(*method, parameters, progress, result);
+    result.residualFields.fields.resize(n);
+    result.residualFields.timestamps = sequence.timestamps;
   }
-
-  progress.Analysis(false);
-  AnalyseRespiration(sequence, parameters, result);
-  progress.Analysis(true);
+  if (parameters.computeConfidence)
+  {
+    result.confidence.frames.resize(n);
+    result.confidence.timestamps = sequence.timestamps;
+  }
+  auto keep = [&](const CompensatedFrame & frame) {
+    const std::size_t i = frame.index;
+    result.fields.fields[i] = frame.field;
+    result.compensated.frames[i] = frame.compensated;
+    if (frame.residualField)
+    {
+      result.residualFields.fields[i] = frame.residualField;
+    }
+    if (frame.confidence)
+    {
+      result.confidence.frames[i] = frame.confidence;
+    }
+  };
+  static_cast<CompensationMeasures &>(result) =
+    CompensateRespiratoryMotion(InMemoryFrameSource(sequence), parameters, keep, callback);
   return result;
 }
 

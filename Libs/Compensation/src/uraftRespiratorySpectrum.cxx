@@ -1,13 +1,12 @@
 #include "uraftRespiratorySpectrum.h"
 
+#include "uraftFrequencyMapAccumulator.h"
+#include "uraftRespiratorySignalAccumulator.h"
+
 #include "uraftImageIO.h"
 
-#include "itkImageRegionConstIterator.h"
-#include "itkMultiThreaderBase.h"
 
 #include <vtkFFT.h>
-
-#include <Eigen/Eigenvalues>
 
 #include <algorithm>
 #include <cmath>
@@ -193,9 +192,8 @@ void FindSpectralPeak(Spectrum & spectrum, double low, double high)
 namespace
 {
 
-/** The spectrum set-up of one signal length: window, frequencies and kissfft's twiddle factors, made once where many
- *  signals of that length are analysed (vtkFFT::RFft recomputes the twiddles on every call, which dominated the
- *  per-pixel map's time). kissfft works in the set-up's scratch memory: one analyser per thread. */
+/** The spectrum set-up of one signal length: window, frequencies and kissfft's twiddle factors (vtkFFT::RFft
+ *  recomputes the twiddles on every call). kissfft works in the set-up's scratch memory: one analyser per thread. */
 class SpectrumAnalyzer
 {
 public:
@@ -325,43 +323,6 @@ bool NeedsUniformResampling(const std::vector<double> & times, double sampleRate
 namespace
 {
 
-/** Linear indices of the region's pixels, on a sub-grid of at most `maximum` pixels. */
-std::vector<std::size_t> SamplePixels(const DisplacementFieldType * grid, const MetricRegion & region,
-                                      std::size_t maximum)
-{
-  const auto size = grid->GetLargestPossibleRegion().GetSize();
-  const auto start = grid->GetLargestPossibleRegion().GetIndex();
-  const std::size_t pixels = size[0] * size[1];
-  const auto stride = static_cast<std::size_t>(std::ceil(std::sqrt(static_cast<double>(pixels) / maximum)));
-  if (region.mask && !SameGrid(region.mask, grid))
-  {
-    throw std::invalid_argument("the metric region's mask must lie on the fields' grid");
-  }
-  std::vector<std::size_t> indices;
-  const std::size_t m = region.borderMargin;
-  for (std::size_t y = m; y + m < size[1]; y += std::max<std::size_t>(1, stride))
-  {
-    for (std::size_t x = m; x + m < size[0]; x += std::max<std::size_t>(1, stride))
-    {
-      if (region.mask)
-      {
-        const MaskImageType::IndexType index{ { start[0] + static_cast<itk::IndexValueType>(x),
-                                                start[1] + static_cast<itk::IndexValueType>(y) } };
-        if (region.mask->GetPixel(index) == 0)
-        {
-          continue;
-        }
-      }
-      indices.push_back(y * size[0] + x);
-    }
-  }
-  if (indices.empty())
-  {
-    throw std::invalid_argument("the metric region holds no pixel");
-  }
-  return indices;
-}
-
 void CheckFields(const DisplacementFieldSequence & fields)
 {
   if (fields.fields.empty())
@@ -383,185 +344,27 @@ std::vector<double> RespiratorySignal(const DisplacementFieldSequence & fields, 
                                       const MetricRegion & region)
 {
   CheckFields(fields);
-  const std::size_t frames = fields.fields.size();
-  const std::vector<std::size_t> pixels = SamplePixels(fields.fields.front(), region, 16384);
-  const std::size_t p = pixels.size();
-
-  // The axial direction in physical space: the image's second axis.
-  const auto direction = fields.fields.front()->GetDirection();
-  const double axial[2] = { direction[0][1], direction[1][1] };
-
-  const bool principalComponent = method == RespiratorySignalMethod::PrincipalComponent && frames >= 2;
-  std::vector<double> meanAxial(frames, 0.0);
-  // The frames x frames Gram matrix of the samples centred over time, summed over blocks of pixels: each block
-  // holds every frame's values of its pixels (one column per frame), so it is centred on its own and stays small
-  // (a matrix of all the samples, 63 MB for 240 frames, spent more time in fresh pages than in the products).
-  constexpr std::size_t BlockPixels = 1024;
-  Eigen::MatrixXd block(static_cast<Eigen::Index>(2 * std::min(BlockPixels, p)), static_cast<Eigen::Index>(frames));
-  Eigen::MatrixXd gram = Eigen::MatrixXd::Zero(static_cast<Eigen::Index>(frames), static_cast<Eigen::Index>(frames));
-  for (std::size_t first = 0; first < p; first += BlockPixels)
+  RespiratorySignalAccumulator accumulator(fields.fields.front(), fields.fields.size(), method, region);
+  for (std::size_t i = 0; i < fields.fields.size(); ++i)
   {
-    const std::size_t count = std::min(BlockPixels, p - first);
-    for (std::size_t i = 0; i < frames; ++i)
-    {
-      const VectorType * buffer = fields.fields[i]->GetBufferPointer();
-      double * column = block.col(static_cast<Eigen::Index>(i)).data();
-      for (std::size_t j = 0; j < count; ++j)
-      {
-        const VectorType & u = buffer[pixels[first + j]];
-        column[2 * j] = u[0];
-        column[2 * j + 1] = u[1];
-        meanAxial[i] += (axial[0] * u[0] + axial[1] * u[1]) / static_cast<double>(p);
-      }
-    }
-    if (principalComponent)
-    {
-      auto samples = block.topRows(static_cast<Eigen::Index>(2 * count));
-      const Eigen::VectorXd mean = samples.rowwise().mean();
-      samples.colwise() -= mean;
-      // Symmetric rank update (half the products of samples^T * samples); the solver reads the lower triangle.
-      gram.selfadjointView<Eigen::Lower>().rankUpdate(samples.transpose());
-    }
+    accumulator.Add(i, fields.fields[i]);
   }
-  if (!principalComponent)
-  {
-    return meanAxial;
-  }
-
-  // First principal component through the Gram matrix.
-  Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> solver(gram);
-  if (solver.info() != Eigen::Success)
-  {
-    throw std::runtime_error("the principal component analysis of the displacement fields failed");
-  }
-  const Eigen::Index last = static_cast<Eigen::Index>(frames) - 1;
-  const double lambda = std::max(0.0, solver.eigenvalues()(last));
-  const Eigen::VectorXd v = solver.eigenvectors().col(last);
-  // score_i = X_i . loading, loading = X^T v / sqrt(lambda): score = sqrt(lambda) v; per pixel RMS: / sqrt(p).
-  std::vector<double> signal(frames);
-  double correlation = 0.0;
-  const double axialMean = std::accumulate(meanAxial.begin(), meanAxial.end(), 0.0) / static_cast<double>(frames);
-  for (std::size_t i = 0; i < frames; ++i)
-  {
-    signal[i] = std::sqrt(lambda / static_cast<double>(p)) * v(static_cast<Eigen::Index>(i));
-    correlation += signal[i] * (meanAxial[i] - axialMean);
-  }
-  if (correlation < 0.0)
-  {
-    for (double & value : signal)
-    {
-      value = -value;
-    }
-  }
-  // The score has zero mean over the frames.
-  return signal;
+  return accumulator.Signal();
 }
 
 ImageType::Pointer DominantFrequencyMap(const DisplacementFieldSequence & fields, double sampleRate,
                                         const SpectrumParameters & parameters, double minimumMotion)
 {
   CheckFields(fields);
-  RespiratoryBand(sampleRate, parameters); // validates the rate and the band
-  const DisplacementFieldType * grid = fields.fields.front();
-  auto map = ImageType::New();
-  map->CopyInformation(grid);
-  map->SetRegions(grid->GetLargestPossibleRegion());
-  map->Allocate(true);
   const std::size_t frames = fields.fields.size();
-  const std::size_t pixels = grid->GetLargestPossibleRegion().GetNumberOfPixels();
-  if (frames < 4)
-  {
-    return map;
-  }
-  // Irregular time stamps: resample every pixel's series onto a uniform grid.
-  const auto & times = fields.timestamps;
-  const bool resample = times.size() == frames && NeedsUniformResampling(times, sampleRate);
-  std::vector<const VectorType *> buffers(frames);
+  const bool timed = fields.timestamps.size() == frames;
+  FrequencyMapAccumulator accumulator(fields.fields.front(), frames, timed ? fields.timestamps : std::vector<double>(),
+                                      sampleRate, parameters, minimumMotion);
   for (std::size_t i = 0; i < frames; ++i)
   {
-    buffers[i] = fields.fields[i]->GetBufferPointer();
+    accumulator.Add(i, fields.fields[i]);
   }
-  float * output = map->GetBufferPointer();
-  const double minimumVariance = minimumMotion * minimumMotion;
-  // Chunks of pixels, each with its own analyser (and so its own FFT set-up).
-  constexpr itk::SizeValueType chunk = 1024;
-  const itk::SizeValueType chunks = (pixels + chunk - 1) / chunk;
-  itk::MultiThreaderBase::New()->ParallelizeArray(
-    0, chunks,
-    [&](itk::SizeValueType c) {
-      std::unique_ptr<SpectrumAnalyzer> analyzer;
-      std::vector<double> series(frames);
-      for (itk::SizeValueType j = c * chunk; j < std::min<itk::SizeValueType>(pixels, (c + 1) * chunk); ++j)
-      {
-        double mx = 0.0;
-        double my = 0.0;
-        for (std::size_t i = 0; i < frames; ++i)
-        {
-          mx += buffers[i][j][0];
-          my += buffers[i][j][1];
-        }
-        mx /= static_cast<double>(frames);
-        my /= static_cast<double>(frames);
-        double cxx = 0.0;
-        double cxy = 0.0;
-        double cyy = 0.0;
-        for (std::size_t i = 0; i < frames; ++i)
-        {
-          const double dx = buffers[i][j][0] - mx;
-          const double dy = buffers[i][j][1] - my;
-          cxx += dx * dx;
-          cxy += dx * dy;
-          cyy += dy * dy;
-        }
-        cxx /= static_cast<double>(frames);
-        cxy /= static_cast<double>(frames);
-        cyy /= static_cast<double>(frames);
-        // Largest eigenvalue and its eigenvector of [[cxx, cxy], [cxy, cyy]].
-        const double trace = cxx + cyy;
-        const double gap = std::sqrt(0.25 * (cxx - cyy) * (cxx - cyy) + cxy * cxy);
-        const double lambda = 0.5 * trace + gap;
-        if (!(lambda >= minimumVariance) || lambda <= 0.0)
-        {
-          output[j] = 0.0f;
-          continue;
-        }
-        double ex = cxy;
-        double ey = lambda - cxx;
-        if (std::abs(ex) + std::abs(ey) < 1e-12 * (std::abs(cxx) + std::abs(cyy)))
-        {
-          ex = lambda - cyy;
-          ey = cxy;
-        }
-        const double norm = std::hypot(ex, ey);
-        if (norm > 0.0)
-        {
-          ex /= norm;
-          ey /= norm;
-        }
-        else
-        {
-          ex = cxx >= cyy ? 1.0 : 0.0;
-          ey = cxx >= cyy ? 0.0 : 1.0;
-        }
-        series.resize(frames);
-        for (std::size_t i = 0; i < frames; ++i)
-        {
-          series[i] = ex * (buffers[i][j][0] - mx) + ey * (buffers[i][j][1] - my);
-        }
-        if (resample)
-        {
-          series = ResampleUniformly(times, series, sampleRate);
-        }
-        if (!analyzer || analyzer->Length() != series.size())
-        {
-          analyzer = std::make_unique<SpectrumAnalyzer>(series.size(), sampleRate, parameters);
-        }
-        const Spectrum spectrum = analyzer->Compute(series);
-        output[j] = spectrum.peakFound ? static_cast<float>(spectrum.peakFrequency) : 0.0f;
-      }
-    },
-    nullptr);
-  return map;
+  return accumulator.Map();
 }
 
 } // namespace uraft

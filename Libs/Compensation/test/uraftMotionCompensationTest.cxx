@@ -7,6 +7,8 @@
 #include "uraftRAFT.h"
 #include "uraftRegistrationMetrics.h"
 #include "uraftRespiratorySimulation.h"
+#include "uraftSequenceFrameWriter.h"
+#include "uraftSequenceIO.h"
 
 #include "itkMacro.h"
 
@@ -15,8 +17,12 @@
 #include <cmath>
 #include <filesystem>
 #include <iostream>
+#include <set>
+#include <stdexcept>
 #include <string>
 #include <vector>
+
+#include <unistd.h>
 
 namespace
 {
@@ -294,6 +300,104 @@ TEST(MotionCompensation, AFailureInAParallelRunReachesTheCaller)
   parameters.registration.demons.iterations.assign(2, 10);
   const auto fields = RegisterSequence(simulation.sequence, parameters);
   EXPECT_EQ(fields.fields.size(), 6u);
+}
+
+TEST(MotionCompensation, StreamedFromAFileItMeasuresWhatItMeasuresInMemory)
+{
+  const RespiratorySimulation simulation = SimulateRespiratoryUltrasound(Breathing(Tissue::Liver, 20));
+  const auto folder = std::filesystem::temp_directory_path() / ("uraftStreamedCompensation_" + std::to_string(::getpid()));
+  std::filesystem::remove_all(folder);
+  std::filesystem::create_directories(folder);
+  WriteSequence(simulation.sequence, folder / "liver.igs.mha", /*asUInt8=*/true, /*compress=*/false);
+  const FileFrameSource source(folder / "liver.igs.mha");
+  ASSERT_TRUE(source.Streams());
+  const ImageSequence sequence = ReadSequence(folder / "liver.igs.mha");
+
+  CompensationParameters parameters;
+  parameters.method = "demons";
+  parameters.parallelFrames = 2;
+  parameters.referenceFrame = 7;
+  parameters.region = Inner();
+  const CompensationResult inMemory = CompensateRespiratoryMotion(sequence, parameters);
+
+  std::multiset<std::size_t> handed;
+  {
+    SequenceFrameWriter fields(folder / "fields.mha", sequence.frames[0], sequence.timestamps,
+                               SequenceFrameWriter::Pixel::Displacement);
+    const CompensationMeasures streamed =
+      CompensateRespiratoryMotion(source, parameters, [&](const CompensatedFrame & frame) {
+        handed.insert(frame.index);
+        ASSERT_TRUE(frame.field && frame.compensated && frame.residualField && frame.original);
+        fields.WriteField(frame.index, frame.field);
+      });
+    fields.Commit();
+    EXPECT_EQ(streamed.meanDisplacementBefore, inMemory.meanDisplacementBefore);
+    EXPECT_EQ(streamed.meanDisplacementAfter, inMemory.meanDisplacementAfter);
+    EXPECT_EQ(streamed.respiratorySignal, inMemory.respiratorySignal);
+    EXPECT_EQ(streamed.respirationRate, inMemory.respirationRate);
+    EXPECT_EQ(streamed.largestMotion.index, inMemory.largestMotion.index);
+  }
+  EXPECT_EQ(handed.size(), 20u);
+  EXPECT_EQ(std::set<std::size_t>(handed.begin(), handed.end()).size(), 20u) << "a frame was handed on twice";
+  const DisplacementFieldSequence written = ReadDisplacementFieldSequence(folder / "fields.mha");
+  ASSERT_EQ(written.fields.size(), 20u);
+  for (std::size_t i = 0; i < 20; ++i)
+  {
+    EXPECT_EQ(ResidualMotion(written.fields[i], inMemory.fields.fields[i]), 0.0) << "field " << i;
+  }
+  std::filesystem::remove_all(folder);
+}
+
+/** A sequence whose frame `failing` cannot be read. */
+class FailingFrameSource : public InMemoryFrameSource
+{
+public:
+  FailingFrameSource(const ImageSequence & sequence, std::size_t failing)
+    : InMemoryFrameSource(sequence)
+    , m_Failing(failing)
+  {}
+  ImageType::ConstPointer Frame(std::size_t index) const override
+  {
+    if (index == m_Failing)
+    {
+      throw std::runtime_error("frame " + std::to_string(index) + " is unreadable");
+    }
+    return InMemoryFrameSource::Frame(index);
+  }
+
+private:
+  std::size_t m_Failing;
+};
+
+TEST(MotionCompensation, AFailureMidStreamReachesTheCallerAndTheOutputsLeaveNothing)
+{
+  const RespiratorySimulation simulation = SimulateRespiratoryUltrasound(Breathing(Tissue::Liver, 12));
+  const auto folder = std::filesystem::temp_directory_path() / ("uraftFailedStream_" + std::to_string(::getpid()));
+  std::filesystem::remove_all(folder);
+  std::filesystem::create_directories(folder);
+  CompensationParameters parameters;
+  parameters.method = "demons";
+  parameters.parallelFrames = 2;
+  std::size_t handed = 0;
+  try
+  {
+    SequenceFrameWriter compensated(folder / "compensated.igs.mha", simulation.sequence.frames[0],
+                                    simulation.sequence.timestamps);
+    CompensateRespiratoryMotion(FailingFrameSource(simulation.sequence, 9), parameters,
+                                [&](const CompensatedFrame & frame) {
+                                  compensated.WriteFrame(frame.index, frame.compensated);
+                                  ++handed;
+                                });
+    compensated.Commit();
+    FAIL() << "the unreadable frame went unnoticed";
+  }
+  catch (const std::runtime_error & error)
+  {
+    EXPECT_STREQ(error.what(), "frame 9 is unreadable");
+  }
+  EXPECT_GT(handed, 1u) << "the failure came before any frame was handed on";
+  EXPECT_TRUE(std::filesystem::is_empty(folder)) << "a half-written output was left behind";
+  std::filesystem::remove_all(folder);
 }
 
 TEST(MotionCompensation, URAFTWithAMissingModelFailsClearly)

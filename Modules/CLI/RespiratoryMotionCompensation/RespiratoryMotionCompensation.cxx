@@ -10,7 +10,7 @@
 #include "uraftImageIO.h"
 #include "uraftMotionCompensation.h"
 #include "uraftProgressReporter.h"
-#include "uraftSequenceIO.h"
+#include "uraftSequenceFrameWriter.h"
 #include "uraftRegistrationMethodArguments.h"
 #include "uraftSequenceAdaptation.h"
 
@@ -20,6 +20,7 @@
 #include <fstream>
 #include <iomanip>
 #include <iostream>
+#include <optional>
 #include <sstream>
 
 namespace
@@ -40,7 +41,7 @@ void WriteText(const std::string & text, const std::filesystem::path & path)
   output.Commit();
 }
 
-std::string FrameTable(const ImageSequence & sequence, const CompensationResult & r)
+std::string FrameTable(const CompensationMeasures & r)
 {
   std::ostringstream csv;
   csv << std::setprecision(8)
@@ -49,9 +50,9 @@ std::string FrameTable(const ImageSequence & sequence, const CompensationResult 
   auto optional = [](const std::vector<double> & values, std::size_t i) {
     return values.empty() ? std::string() : std::to_string(values[i]);
   };
-  for (std::size_t i = 0; i < sequence.frames.size(); ++i)
+  for (std::size_t i = 0; i < r.timestamps.size(); ++i)
   {
-    csv << i << ',' << sequence.timestamps[i] << ',' << r.meanDisplacementBefore[i] << ','
+    csv << i << ',' << r.timestamps[i] << ',' << r.meanDisplacementBefore[i] << ','
         << optional(r.meanDisplacementAfter, i) << ',' << r.trackedBefore[i] << ',' << optional(r.trackedAfter, i) << ','
         << optional(r.meanConfidence, i) << '\n';
   }
@@ -85,12 +86,12 @@ std::string Measured(const std::vector<double> & values, std::size_t i)
   return text.str();
 }
 
-void PrintSummary(const ImageSequence & sequence, const CompensationResult & r)
+void PrintSummary(const CompensationMeasures & r)
 {
   std::cout << std::fixed << std::setprecision(3) << "frame  time(s)  before(mm)  after(mm)  point before  point after\n";
-  for (std::size_t i = 0; i < sequence.frames.size(); ++i)
+  for (std::size_t i = 0; i < r.timestamps.size(); ++i)
   {
-    std::cout << std::setw(5) << i << std::setw(9) << sequence.timestamps[i] << std::setw(12)
+    std::cout << std::setw(5) << i << std::setw(9) << r.timestamps[i] << std::setw(12)
               << r.meanDisplacementBefore[i] << std::setw(11) << Measured(r.meanDisplacementAfter, i) << std::setw(14)
               << r.trackedBefore[i] << std::setw(13) << Measured(r.trackedAfter, i) << '\n';
   }
@@ -171,10 +172,30 @@ CompensationParameters Parameters(const cli::Arguments & a)
   return p;
 }
 
+/** The frames adaptation draws its pairs from: all of them up to 256, evenly spread ones beyond, so that the
+ *  compensation's memory still does not grow with the sequence. */
+ImageSequence AdaptationFrames(const FrameSource & source)
+{
+  constexpr std::size_t MaximumFrames = 256;
+  const std::size_t n = source.NumberOfFrames();
+  const std::size_t count = std::min(n, MaximumFrames);
+  ImageSequence frames;
+  for (std::size_t k = 0; k < count; ++k)
+  {
+    const std::size_t i = count > 1 ? k * (n - 1) / (count - 1) : 0;
+    auto frame = ImageType::New();
+    frame->Graft(source.Frame(i));
+    frames.frames.push_back(frame);
+    frames.timestamps.push_back(source.Timestamps()[i]);
+  }
+  return frames;
+}
+
 /** --adaptationSteps: a copy of the network fine-tuned on the sequence's own frames, which compensates it (and is
  *  written with --outputModel); the model file is only read. */
-void AdaptNetwork(const cli::Arguments & a, const ImageSequence & sequence, CompensationParameters & p)
+void AdaptNetwork(const cli::Arguments & a, const FrameSource & source, CompensationParameters & p)
 {
+  const ImageSequence sequence = AdaptationFrames(source);
   const URAFTSettings & uraft = p.registration.uraft;
   const Model model =
     LoadModel(uraft.modelFileName.empty() ? DefaultModelPath() : std::filesystem::path(uraft.modelFileName));
@@ -196,6 +217,62 @@ void AdaptNetwork(const cli::Arguments & a, const ImageSequence & sequence, Comp
   p.registration.flowEstimator = std::make_shared<FlowEstimator>(adapted, ParseDevice(uraft.device));
 }
 
+/** The sequence outputs asked for, written frame by frame as the compensation hands them on, each complete before
+ *  it is committed (RunModule then moves every output into place together). */
+class SequenceOutputs
+{
+public:
+  SequenceOutputs(const cli::Arguments & a, const FrameSource & source, const ImageType * grid)
+  {
+    using Pixel = SequenceFrameWriter::Pixel;
+    const std::vector<double> & times = source.Timestamps();
+    if (a.HasValue("outputSequence"))
+    {
+      m_Compensated.emplace(a.GetString("outputSequence"), grid, times, source.IsUInt8() ? Pixel::UInt8 : Pixel::Float);
+    }
+    if (a.HasValue("outputDisplacementFieldSequence"))
+    {
+      m_Fields.emplace(a.GetString("outputDisplacementFieldSequence"), grid, times, Pixel::Displacement);
+    }
+    if (a.HasValue("outputConfidenceSequence"))
+    {
+      m_Confidence.emplace(a.GetString("outputConfidenceSequence"), grid, times, Pixel::Float);
+    }
+  }
+
+  void Write(const CompensatedFrame & frame)
+  {
+    if (m_Compensated)
+    {
+      m_Compensated->WriteFrame(frame.index, frame.compensated);
+    }
+    if (m_Fields)
+    {
+      m_Fields->WriteField(frame.index, frame.field);
+    }
+    if (m_Confidence)
+    {
+      m_Confidence->WriteFrame(frame.index, frame.confidence);
+    }
+  }
+
+  void Commit()
+  {
+    for (auto * writer : { &m_Compensated, &m_Fields, &m_Confidence })
+    {
+      if (*writer)
+      {
+        (*writer)->Commit();
+      }
+    }
+  }
+
+private:
+  std::optional<SequenceFrameWriter> m_Compensated;
+  std::optional<SequenceFrameWriter> m_Fields;
+  std::optional<SequenceFrameWriter> m_Confidence;
+};
+
 } // namespace
 
 int main(int argc, char * argv[])
@@ -207,69 +284,59 @@ int main(int argc, char * argv[])
       itk::MultiThreaderBase::SetGlobalDefaultNumberOfThreads(parameters.registration.uraft.threads);
     }
     cli::ProgressReporter progress("RespiratoryMotionCompensation", "Respiratory motion compensation");
-    ImageSequence sequence = ReadSequence(a.GetString("inputSequence"), parameters.frameRate, 2);
-    for (auto & frame : sequence.frames)
+    const FileFrameSource source(a.GetString("inputSequence"), parameters.frameRate);
+    const std::size_t frames = source.NumberOfFrames();
+    if (frames < 2)
     {
-      frame = WithFinitePixels(frame);
+      throw std::runtime_error("cannot compensate " + a.GetString("inputSequence") + ": it holds " +
+                               std::to_string(frames) + " frame, at least 2 are needed");
     }
-    if (parameters.referenceFrame >= sequence.frames.size())
+    if (parameters.referenceFrame >= frames)
     {
       throw std::runtime_error("--referenceFrame " + std::to_string(parameters.referenceFrame) +
-                               " is out of range: the sequence has " + std::to_string(sequence.frames.size()) +
-                               " frames (0 to " + std::to_string(sequence.frames.size() - 1) + ")");
+                               " is out of range: the sequence has " + std::to_string(frames) + " frames (0 to " +
+                               std::to_string(frames - 1) + ")");
     }
-    if (!(parameters.frameRate > 0.0) && !(sequence.FrameRate() > 0.0))
+    ImageSequence timing;
+    timing.timestamps = source.Timestamps();
+    if (!(parameters.frameRate > 0.0) && !(timing.FrameRate() > 0.0))
     {
       throw std::runtime_error("the sequence's time stamps give no positive frame rate; give --frameRate");
     }
     if (a.GetInt("adaptationSteps") > 0)
     {
-      AdaptNetwork(a, sequence, parameters);
+      AdaptNetwork(a, source, parameters);
     }
     progress.Progress(0.02);
 
     // A terminal progress bar with an estimated time of arrival for long sequences.
-    const std::size_t steps = (sequence.frames.size() - 1) * (parameters.computeResidual ? 2 : 1);
     std::unique_ptr<cli::ProgressBar> bar;
-    if (sequence.frames.size() >= 30)
+    if (frames >= 30)
     {
-      bar = std::make_unique<cli::ProgressBar>("Registering frames", static_cast<long long>(steps), std::cerr);
+      bar = std::make_unique<cli::ProgressBar>("Registering frames", static_cast<long long>(frames - 1), std::cerr);
     }
-    std::size_t done = 0;
-    const CompensationResult result =
-      CompensateRespiratoryMotion(sequence, parameters, [&](const CompensationProgress & p) {
+    SequenceOutputs outputs(a, source, source.Frame(parameters.referenceFrame));
+    const CompensationMeasures result = CompensateRespiratoryMotion(
+      source, parameters, [&](const CompensatedFrame & frame) { outputs.Write(frame); },
+      [&](const CompensationProgress & p) {
         progress.Progress(0.02 + 0.9 * p.fraction);
         if (p.framesTotal > 0)
         {
           progress.StageProgress(static_cast<double>(p.framesDone) / static_cast<double>(p.framesTotal));
         }
-        if (bar && p.stage != CompensationProgress::Stage::Analysis && p.framesDone > 0)
+        if (bar && p.stage == CompensationProgress::Stage::Registration && p.framesDone > 0)
         {
-          bar->Update(static_cast<long long>(++done),
-                      p.stage == CompensationProgress::Stage::Registration ? "registration" : "residual");
+          bar->Update(static_cast<long long>(p.framesDone), "frames");
         }
       });
     if (bar)
     {
       bar->Finish();
     }
-
-    if (a.HasValue("outputSequence"))
-    {
-      // Uncompressed: the speckle of a scanner's frames gains a fifth at twice the writing time.
-      WriteSequence(result.compensated, a.GetString("outputSequence"), sequence.fromUInt8, /*compress=*/false);
-    }
-    if (a.HasValue("outputDisplacementFieldSequence"))
-    {
-      WriteDisplacementFieldSequence(result.fields, a.GetString("outputDisplacementFieldSequence"));
-    }
-    if (a.HasValue("outputConfidenceSequence"))
-    {
-      WriteSequence(result.confidence, a.GetString("outputConfidenceSequence"), false, /*compress=*/false);
-    }
+    outputs.Commit();
     if (a.HasValue("outputTable"))
     {
-      WriteText(FrameTable(sequence, result), a.GetString("outputTable"));
+      WriteText(FrameTable(result), a.GetString("outputTable"));
     }
     if (a.HasValue("outputSpectrum"))
     {
@@ -277,9 +344,9 @@ int main(int argc, char * argv[])
     }
     if (a.HasValue("outputReport"))
     {
-      report::WriteReport(sequence, result, parameters, a.GetString("outputReport"));
+      report::WriteReport(result, parameters, a.GetString("outputReport"));
     }
-    PrintSummary(sequence, result);
+    PrintSummary(result);
 
     a.SetReturnValue("meanDisplacementBefore", result.reduction.before);
     if (parameters.computeResidual)

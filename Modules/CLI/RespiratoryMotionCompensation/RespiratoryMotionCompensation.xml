@@ -2,7 +2,7 @@
 <executable>
   <category>Ultrasound.U-RAFT</category>
   <title>Respiratory Motion Compensation</title>
-  <description><![CDATA[Compensates respiratory motion in a 2D+t ultrasound sequence. Every frame is registered to a reference frame (U-RAFT network, or a demons baseline), each registration starting from the previous frame's field, and warped onto the reference. The compensated frames are registered to the reference again to measure the residual motion. Reports the mean displacement before and after compensation and its reduction, the displacement of a tracked point through the sequence, and the temporal spectrum of the motion: per-pixel dominant frequency and the respiration rate (spectral peak of the motion's first principal component in a physiological band). Displacement fields follow the ITK convention: on the reference grid, in mm, reference(x) ~ frame(x + u(x)).]]></description>
+  <description><![CDATA[Compensates respiratory motion in a 2D+t ultrasound sequence. Every frame is registered to a reference frame (U-RAFT network, or a demons baseline), each registration starting from the previous frame's field, and warped onto the reference. The compensated frames are registered to the reference again to measure the residual motion. Reports the mean displacement before and after compensation and its reduction, the displacement of a tracked point through the sequence, and the temporal spectrum of the motion: per-pixel dominant frequency and the respiration rate (spectral peak of the motion's first principal component in a physiological band). Frames are read, registered, warped, measured and written one at a time, so that memory does not grow with the recording (a compressed MetaImage is first inflated to a temporary uncompressed copy; videos and DICOM are read whole). Displacement fields follow the ITK convention: on the reference grid, in mm, reference(x) ~ frame(x + u(x)).]]></description>
   <version>0.1.0</version>
   <documentation-url>https://example.org/uraft/modules/RespiratoryMotionCompensation</documentation-url>
   <license>BSD-3-Clause</license>
@@ -19,21 +19,21 @@
       <channel>input</channel>
       <longflag>inputSequence</longflag>
     </file>
-    <file fileExtensions=".igs.mha,.igs.nrrd,.mha,.nrrd">
+    <file fileExtensions=".igs.mha,.mha">
       <name>outputSequence</name>
       <label>Compensated sequence</label>
-      <description><![CDATA[Every frame warped onto the reference frame: same grid, same time stamps; 8-bit pixels (rounded) when the input sequence's are, float pixels otherwise.]]></description>
+      <description><![CDATA[Every frame warped onto the reference frame, written frame by frame to an uncompressed MetaImage: same grid, same time stamps; 8-bit pixels (rounded) when the input sequence's are, float pixels otherwise.]]></description>
       <channel>output</channel>
       <longflag>outputSequence</longflag>
     </file>
-    <file fileExtensions=".mha,.nrrd">
+    <file fileExtensions=".mha">
       <name>outputDisplacementFieldSequence</name>
       <label>Displacement fields</label>
       <description><![CDATA[The displacement field of every frame as one 3-D image (x, y, frame) of 2-D vectors in mm on the reference grid, with the frames' time stamps.]]></description>
       <channel>output</channel>
       <longflag>outputDisplacementFieldSequence</longflag>
     </file>
-    <file fileExtensions=".igs.mha,.mha,.nrrd">
+    <file fileExtensions=".igs.mha,.mha">
       <name>outputConfidenceSequence</name>
       <label>Confidence sequence</label>
       <description><![CDATA[Every frame's field confidence in [0, 1] on the reference grid, from its agreement with a registration of the swapped pair; adds a mean-confidence column to the table and a red tint where the field is doubtful to the report. Costs one more registration per frame.]]></description>

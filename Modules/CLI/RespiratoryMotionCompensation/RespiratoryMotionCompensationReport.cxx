@@ -61,7 +61,7 @@ cv::Mat TimePlot(const std::string & title, const std::vector<double> & times, c
   return chart.Finish();
 }
 
-cv::Mat SpectrumPlot(const CompensationResult & result, const CompensationParameters & parameters)
+cv::Mat SpectrumPlot(const CompensationMeasures & result, const CompensationParameters & parameters)
 {
   const Spectrum & spectrum = result.spectrum;
   const double nyquist = 30.0 * result.frameRate; // breaths/min
@@ -179,21 +179,14 @@ cv::Mat ConfidenceOverlay(const cv::Mat & gray, const ImageType * confidence)
   return color;
 }
 
-cv::Mat FramesPanel(const ImageSequence & sequence, const CompensationResult & result,
-                    const CompensationParameters & parameters)
+cv::Mat FramesPanel(const CompensationMeasures & result, const CompensationParameters & parameters)
 {
   const std::size_t ref = parameters.referenceFrame;
-  std::size_t frame = ref == 0 && sequence.frames.size() > 1 ? 1 : 0;
-  for (std::size_t i = 0; i < result.meanDisplacementBefore.size(); ++i)
-  {
-    if (i != ref && result.meanDisplacementBefore[i] > result.meanDisplacementBefore[frame])
-    {
-      frame = i;
-    }
-  }
-  const ImageType * reference = sequence.frames[ref];
-  const ImageType * original = sequence.frames[frame];
-  const ImageType * compensated = result.compensated.frames[frame];
+  const LargestMotionFrame & shown = result.largestMotion;
+  const std::size_t frame = shown.index;
+  const ImageType * reference = shown.reference;
+  const ImageType * original = shown.original;
+  const ImageType * compensated = shown.compensated;
   const auto [low, high] = Window(reference);
   const cv::Size tile = DisplaySize(reference, 320);
   auto show = [&](const ImageType * image, double lo, double hi) {
@@ -209,14 +202,14 @@ cv::Mat FramesPanel(const ImageSequence & sequence, const CompensationResult & r
   Place(canvas, show(reference, low, high), { left, top }, "reference (frame " + std::to_string(ref) + ")");
   Place(canvas, show(original, low, high), { left + tile.width + gap, top },
         "original (frame " + std::to_string(frame) + ")");
-  if (result.confidence.frames.empty())
+  if (!shown.confidence)
   {
     Place(canvas, show(compensated, low, high), { left + 2 * (tile.width + gap), top },
           "compensated (frame " + std::to_string(frame) + ")");
   }
   else
   {
-    Place(canvas, ConfidenceOverlay(show(compensated, low, high), result.confidence.frames[frame]),
+    Place(canvas, ConfidenceOverlay(show(compensated, low, high), shown.confidence),
           { left + 2 * (tile.width + gap), top }, "compensated (frame " + std::to_string(frame) + "), red: doubt");
   }
   const auto before = AbsoluteDifference(original, reference);
@@ -246,7 +239,7 @@ cv::Mat FramesPanel(const ImageSequence & sequence, const CompensationResult & r
     y += 24;
   };
   line("method: " + RegistrationMethodLabel(parameters.method));
-  line("frames: " + std::to_string(sequence.frames.size()) + " at " + Number(result.frameRate, 2) + " /s");
+  line("frames: " + std::to_string(result.timestamps.size()) + " at " + Number(result.frameRate, 2) + " /s");
   line("mean displacement before: " + Number(result.reduction.before, 3) + " mm");
   if (!result.meanDisplacementAfter.empty())
   {
@@ -263,7 +256,7 @@ cv::Mat FramesPanel(const ImageSequence & sequence, const CompensationResult & r
   return canvas;
 }
 
-cv::Mat FrequencyMap(const CompensationResult & result, const CompensationParameters & parameters)
+cv::Mat FrequencyMap(const CompensationMeasures & result, const CompensationParameters & parameters)
 {
   const ImageType * map = result.dominantFrequencyMap;
   const double low = parameters.spectrum.minimumRate;
@@ -329,7 +322,7 @@ std::vector<std::string> ReportFileNames()
            "frames.png" };
 }
 
-void WriteReport(const ImageSequence & sequence, const CompensationResult & result,
+void WriteReport(const CompensationMeasures & result,
                  const CompensationParameters & parameters, const std::filesystem::path & folder)
 {
   std::error_code error;
@@ -339,7 +332,7 @@ void WriteReport(const ImageSequence & sequence, const CompensationResult & resu
     throw std::runtime_error("cannot create the report folder " + folder.string());
   }
   const auto names = ReportFileNames();
-  const std::vector<double> times = RelativeTimes(sequence.timestamps);
+  const std::vector<double> times = RelativeTimes(result.timestamps);
   std::ostringstream point;
   point << std::fixed << std::setprecision(1) << "(" << result.trackPoint[0] << ", " << result.trackPoint[1] << ") mm";
   WritePNG(TimePlot("Displacement of the tracked point " + point.str(), times, result.trackedBefore, result.trackedAfter),
@@ -348,7 +341,7 @@ void WriteReport(const ImageSequence & sequence, const CompensationResult & resu
            folder / names[1]);
   WritePNG(SpectrumPlot(result, parameters), folder / names[2]);
   WritePNG(FrequencyMap(result, parameters), folder / names[3]);
-  WritePNG(FramesPanel(sequence, result, parameters), folder / names[4]);
+  WritePNG(FramesPanel(result, parameters), folder / names[4]);
 }
 
 } // namespace uraft::report

@@ -16,11 +16,12 @@ set(train "${BIN}/URAFTTrain" --dataset "${OUT}/pairs.pt" --outputModel "${OUT}/
           --cropSize 64 --batchSize 2 --steps 3 --iterations 2 --modelIterations 2 --validationInterval 0 --threads 1
           --distributedTimeout 60)
 set(environment MASTER_ADDR=127.0.0.1 MASTER_PORT=${port} WORLD_SIZE=2 LOCAL_RANK=0)
-# The two commands of one execute_process run at the same time; each rank's messages go to a file of its own.
-set(own_stderr sh -c "exec \"$@\" 2>\"$0\"")
+# The two commands of one execute_process run at the same time, as a pipeline: each rank's output goes to files of
+# its own, so that no rank writes into a pipe that the other, ending first, has closed (SIGPIPE).
+set(own_output sh -c "exec \"$@\" >\"$0.out\" 2>\"$0\"")
 execute_process(
-  COMMAND ${own_stderr} "${OUT}/rank0.txt" "${CMAKE_COMMAND}" -E env ${environment} RANK=0 ${train}
-  COMMAND ${own_stderr} "${OUT}/rank1.txt" "${CMAKE_COMMAND}" -E env ${environment} RANK=1 ${train}
+  COMMAND ${own_output} "${OUT}/rank0.txt" "${CMAKE_COMMAND}" -E env ${environment} RANK=0 ${train}
+  COMMAND ${own_output} "${OUT}/rank1.txt" "${CMAKE_COMMAND}" -E env ${environment} RANK=1 ${train}
   RESULTS_VARIABLE statuses OUTPUT_QUIET)
 foreach(rank 0 1)
   file(READ "${OUT}/rank${rank}.txt" error)
