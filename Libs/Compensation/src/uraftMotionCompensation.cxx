@@ -87,12 +87,22 @@ void RunConcurrently(std::size_t count, const Task & task)
   }
 }
 
-void CheckSequence(const ImageSequence & sequence, std::size_t referenceFrame)
+/** Refuses a sequence of no frame, and a reference frame outside it. */
+void CheckReferenceFrame(std::size_t frames, std::size_t referenceFrame)
 {
-  if (sequence.frames.empty())
+  if (frames == 0)
   {
     throw std::invalid_argument("the sequence has no frame");
   }
+  if (referenceFrame >= frames)
+  {
+    throw std::invalid_argument("reference frame " + std::to_string(referenceFrame) + " is out of range (the sequence has " +
+                                std::to_string(frames) + " frames, 0 to " + std::to_string(frames - 1) + ")");
+  }
+}
+
+void CheckSequence(const ImageSequence & sequence, std::size_t referenceFrame)
+{
   for (const auto & frame : sequence.frames)
   {
     if (!frame)
@@ -100,12 +110,7 @@ void CheckSequence(const ImageSequence & sequence, std::size_t referenceFrame)
       throw std::invalid_argument("the sequence holds an empty frame");
     }
   }
-  if (referenceFrame >= sequence.frames.size())
-  {
-    throw std::invalid_argument("reference frame " + std::to_string(referenceFrame) + " is out of range (the sequence has " +
-                                std::to_string(sequence.frames.size()) + " frames, 0 to " +
-                                std::to_string(sequence.frames.size() - 1) + ")");
-  }
+  CheckReferenceFrame(sequence.frames.size(), referenceFrame);
 }
 
 /** A frame registered by one of RegisterInRuns's runs, on that run's thread, with that run's copy of the method. */
@@ -357,16 +362,7 @@ private:
 CompensationMeasures CheckCompensationInput(const FrameSource & source, const CompensationParameters & parameters)
 {
   const std::size_t n = source.NumberOfFrames();
-  if (n == 0)
-  {
-    throw std::invalid_argument("the sequence has no frame");
-  }
-  if (parameters.referenceFrame >= n)
-  {
-    throw std::invalid_argument("reference frame " + std::to_string(parameters.referenceFrame) +
-                                " is out of range (the sequence has " + std::to_string(n) + " frames, 0 to " +
-                                std::to_string(n - 1) + ")");
-  }
+  CheckReferenceFrame(n, parameters.referenceFrame);
   if (n < 2)
   {
     throw std::invalid_argument("motion compensation needs a sequence of at least 2 frames (this one has 1)");

@@ -2,6 +2,7 @@
 // whole-sequence analysis (the per-pixel FFT, the principal component of all the fields) gives.
 
 #include "uraftFrequencyMapAccumulator.h"
+#include "uraftTestFields.h"
 #include "uraftRespiratorySignalAccumulator.h"
 
 #include <gtest/gtest.h>
@@ -15,21 +16,9 @@ namespace
 {
 
 using namespace uraft;
+using test::MakeField;
 
 constexpr double Pi = 3.141592653589793;
-
-DisplacementFieldType::Pointer MakeField(unsigned nx, unsigned ny)
-{
-  auto field = DisplacementFieldType::New();
-  DisplacementFieldType::RegionType region;
-  region.SetSize({ { nx, ny } });
-  field->SetRegions(region);
-  const double spacing[2] = { 0.3, 0.25 };
-  field->SetSpacing(spacing);
-  field->Allocate();
-  field->FillBuffer(VectorType(0.0f));
-  return field;
-}
 
 /** Every pixel breathes at its own rate and direction, with drift and noise; the last row does not move. */
 DisplacementFieldSequence Breathing(std::size_t frames, double frameRate, double jitter, unsigned seed)

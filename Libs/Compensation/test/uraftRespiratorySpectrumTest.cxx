@@ -1,4 +1,5 @@
 #include "uraftRespiratorySpectrum.h"
+#include "uraftTestFields.h"
 
 #include <gtest/gtest.h>
 
@@ -12,6 +13,7 @@ namespace
 {
 
 using namespace uraft;
+using test::MakeField;
 
 constexpr double Pi = 3.141592653589793;
 
@@ -173,19 +175,6 @@ TEST(RespiratorySpectrum, ResampleUniformlyInterpolatesJitteredTimes)
     EXPECT_NEAR(uniform[k], 2.0 * k / 8.0 + 1.0, 1e-9);
   }
   EXPECT_THROW(ResampleUniformly({ 0.0, 0.0, 1.0 }, { 1.0, 2.0, 3.0 }, 8.0), std::invalid_argument);
-}
-
-DisplacementFieldType::Pointer MakeField(unsigned nx, unsigned ny)
-{
-  auto field = DisplacementFieldType::New();
-  DisplacementFieldType::RegionType region;
-  region.SetSize({ { nx, ny } });
-  field->SetRegions(region);
-  const double spacing[2] = { 0.3, 0.25 };
-  field->SetSpacing(spacing);
-  field->Allocate();
-  field->FillBuffer(VectorType(0.0f));
-  return field;
 }
 
 /** Fields u_i(x) = s(t_i) m(x) with a spatial mode m mostly axial, growing with depth. */
