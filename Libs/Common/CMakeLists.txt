@@ -14,6 +14,7 @@ add_library(URAFTCommon STATIC
   src/uraftSequenceIO.cxx
   src/uraftSequenceFrameReader.cxx
   src/uraftSequenceFrameWriter.cxx
+  src/uraftMetaImageSlices.cxx
   src/uraftImageIO.cxx)
 target_include_directories(URAFTCommon PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)

@@ -6,16 +6,23 @@
 #include "itkImageIOBase.h"
 
 #include <filesystem>
+#include <memory>
 #include <vector>
 
 namespace uraft
 {
+namespace detail
+{
+class MetaImageSlices;
+}
 
 /** Reads a 2D+t sequence one frame at a time, so that a recording longer than memory can be processed: a PLUS
  *  `.igs.mha` or a plain 3-D MetaImage or NRRD file. ITK's streamed reading reads only the frame's slice where the
  *  data is uncompressed. ITK cannot stream compressed MetaImage data (PLUS's `CompressedData = True`): such a file is
  *  first inflated, in one pass through zlib, to an uncompressed copy in the temporary folder, read frame by frame
- *  and removed with the reader. Other compressed files cost the whole file for each frame. Frames, geometry and time
+ *  and removed with the reader. Other compressed files cost the whole file for each frame. Uncompressed 8-bit and
+ *  float MetaImage frames are read straight from their slice once ITK has read the header, so that a frame costs
+ *  the same however long the recording. Frames, geometry and time
  *  stamps are those of ReadSequence. */
 class SequenceFrameReader
 {
@@ -45,6 +52,8 @@ private:
   std::vector<double> m_Timestamps;
   bool m_UInt8 = false;
   bool m_Streamed = false;
+  std::unique_ptr<detail::MetaImageSlices> m_Slices; ///< the frames' slices, where they can be read as raw bytes
+  ImageType::Pointer m_FrameGrid;                    ///< the frames' geometry, without pixels, for m_Slices
 };
 
 } // namespace uraft

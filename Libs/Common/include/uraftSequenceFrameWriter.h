@@ -10,11 +10,15 @@
 
 namespace uraft
 {
+namespace detail
+{
+class MetaImageSlices;
+}
 
 /** Writes a 2D+t sequence one frame at a time and in any order, PLUS-style as WriteSequence and
  *  WriteDisplacementFieldSequence do (`Seq_FrameNNNN_Timestamp` lines, third spacing the mean frame interval), so
- *  that memory holds one frame: each frame is pasted into its slice of an uncompressed MetaImage through ITK's
- *  streamed writing. The file appears at its path only on Commit(), complete; a writer destroyed before leaves
+ *  that memory holds one frame: the file is an uncompressed MetaImage whose header ITK writes, and each frame is
+ *  written into its slice directly, at a cost that does not grow with the number of frames. The file appears at its path only on Commit(), complete; a writer destroyed before leaves
  *  nothing behind. */
 class SequenceFrameWriter
 {
@@ -46,8 +50,12 @@ public:
 private:
   void CheckFrame(std::size_t index, const itk::ImageBase<2> * frame, bool displacement) const;
   void Written(std::size_t index);
+  /** Frame `index` stored as TPixel into its slice; the first one written creates the file. */
+  template <typename TPixel, typename TFrame>
+  void Put(std::size_t index, const TFrame * frame);
 
   std::unique_ptr<AtomicOutput> m_Output;
+  std::unique_ptr<detail::MetaImageSlices> m_Slices; ///< the file's slices, once the first frame created it
   ImageType::Pointer m_Geometry;
   std::vector<double> m_Timestamps;
   Pixel m_Pixel;

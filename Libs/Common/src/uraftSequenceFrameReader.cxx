@@ -1,5 +1,6 @@
 #include "uraftSequenceFrameReader.h"
 
+#include "uraftMetaImageSlices.h"
 #include "uraftReaderConsole.h"
 #include "uraftSequenceHeader.h"
 
@@ -217,6 +218,29 @@ SequenceFrameReader::SequenceFrameReader(const std::filesystem::path & path, dou
       throw;
     }
   }
+  const bool rawPixels = m_IO->GetComponentType() == itk::IOComponentEnum::UCHAR ||
+                         m_IO->GetComponentType() == itk::IOComponentEnum::FLOAT;
+  if (m_Streamed && rawPixels && dynamic_cast<itk::MetaImageIO *>(m_IO.GetPointer()) && frames > 0)
+  {
+    const std::size_t sliceBytes = m_IO->GetDimensions(0) * m_IO->GetDimensions(1) * m_IO->GetComponentSize();
+    if (auto slices = detail::MetaImageSlices::Open(m_Path, sliceBytes))
+    {
+      try
+      {
+        const ImageType::Pointer first = ReadFrame(0); // through ITK: the frames' geometry as ITK reads it
+        m_FrameGrid = ImageType::New();
+        m_FrameGrid->CopyInformation(first);
+        m_FrameGrid->SetRegions(first->GetLargestPossibleRegion());
+      }
+      catch (...)
+      {
+        std::error_code ignored;
+        std::filesystem::remove_all(m_InflatedCopy, ignored); // no destructor runs: leave no copy
+        throw;
+      }
+      m_Slices = std::make_unique<detail::MetaImageSlices>(*slices);
+    }
+  }
   if (frameRate > 0.0)
   {
     const double start = m_Timestamps.front();
@@ -243,6 +267,33 @@ SequenceFrameReader::ReadFrame(std::size_t index) const
   {
     throw std::out_of_range("frame " + std::to_string(index) + " of a sequence of " +
                             std::to_string(NumberOfFrames()) + " frames");
+  }
+  if (m_Slices)
+  {
+    auto frame = ImageType::New();
+    frame->CopyInformation(m_FrameGrid);
+    frame->SetRegions(m_FrameGrid->GetLargestPossibleRegion());
+    frame->Allocate();
+    const std::size_t pixels = frame->GetLargestPossibleRegion().GetNumberOfPixels();
+    try
+    {
+      if (m_UInt8)
+      {
+        std::vector<unsigned char> slice(pixels);
+        m_Slices->Read(index, slice.data());
+        std::copy(slice.begin(), slice.end(), frame->GetBufferPointer());
+      }
+      else
+      {
+        m_Slices->Read(index, frame->GetBufferPointer());
+      }
+    }
+    catch (const std::runtime_error & error)
+    {
+      throw std::runtime_error("cannot read frame " + std::to_string(index) + " of " + m_Path.string() + ": " +
+                               error.what());
+    }
+    return frame;
   }
   detail::ConsoleCapture console;
   try

@@ -1,5 +1,6 @@
 #include "uraftSequenceFrameWriter.h"
 
+#include "uraftMetaImageSlices.h"
 #include "uraftSequenceHeader.h"
 
 #include "itkImageFileWriter.h"
@@ -7,31 +8,21 @@
 #include <algorithm>
 #include <cmath>
 #include <stdexcept>
+#include <string>
 
 namespace uraft
 {
 namespace
 {
 
-/** Frame `index` of the stack as a 3-D image whose buffer is that slice alone, pasted into the file; the first
- *  frame written creates the file, with the header and its time stamps. */
+/** The pixels of `frame` as the file stores them: 8-bit gray levels rounded and clamped, or as they are. */
 template <typename TPixel, typename TFrame>
 void
-PasteFrame(const std::filesystem::path & path, const TFrame * frame, std::size_t index,
-           const std::vector<double> & timestamps, bool first)
+ConvertPixels(const TFrame * frame, TPixel * out)
 {
-  using Image3 = itk::Image<TPixel, 3>;
-  auto slice = Image3::New();
-  detail::SetStackGeometry(slice.GetPointer(), frame, timestamps.size(), detail::MeanInterval(timestamps));
-  auto region = slice->GetLargestPossibleRegion();
-  region.SetIndex(2, static_cast<itk::IndexValueType>(index));
-  region.SetSize(2, 1);
-  slice->SetBufferedRegion(region);
-  slice->SetRequestedRegion(region);
-  slice->Allocate();
   const auto * in = frame->GetBufferPointer();
   const std::size_t pixels = frame->GetLargestPossibleRegion().GetNumberOfPixels();
-  std::transform(in, in + pixels, slice->GetBufferPointer(), [](const typename TFrame::PixelType & value) {
+  std::transform(in, in + pixels, out, [](const typename TFrame::PixelType & value) {
     if constexpr (std::is_same_v<TPixel, unsigned char>)
     {
       return static_cast<unsigned char>(std::clamp(std::lround(value), 0L, 255L));
@@ -41,10 +32,23 @@ PasteFrame(const std::filesystem::path & path, const TFrame * frame, std::size_t
       return value;
     }
   });
-  if (first)
-  {
-    detail::AddTimestamps(slice->GetMetaDataDictionary(), timestamps); // later pastes keep the header
-  }
+}
+
+/** Writes, through ITK, a MetaImage of the stack's geometry at `path` that holds `frame` as its first slice, without
+ *  time stamps: the header the file's is made from. */
+template <typename TPixel, typename TFrame>
+void
+WriteGeometryHeader(const std::filesystem::path & path, const TFrame * frame, const std::vector<double> & timestamps)
+{
+  using Image3 = itk::Image<TPixel, 3>;
+  auto slice = Image3::New();
+  detail::SetStackGeometry(slice.GetPointer(), frame, timestamps.size(), detail::MeanInterval(timestamps));
+  auto region = slice->GetLargestPossibleRegion();
+  region.SetSize(2, 1);
+  slice->SetBufferedRegion(region);
+  slice->SetRequestedRegion(region);
+  slice->Allocate();
+  ConvertPixels(frame, slice->GetBufferPointer());
   itk::ImageIORegion ioRegion(3);
   for (unsigned axis = 0; axis < 3; ++axis)
   {
@@ -54,8 +58,8 @@ PasteFrame(const std::filesystem::path & path, const TFrame * frame, std::size_t
   auto writer = itk::ImageFileWriter<Image3>::New();
   writer->SetInput(slice);
   writer->SetFileName(path.string());
-  writer->SetUseCompression(false); // ITK pastes into uncompressed files only
-  writer->SetIORegion(ioRegion);
+  writer->SetUseCompression(false);
+  writer->SetIORegion(ioRegion); // the header of the whole stack, and one slice of data
   writer->Update();
 }
 
@@ -117,24 +121,52 @@ SequenceFrameWriter::Written(std::size_t index)
   ++m_Count;
 }
 
+template <typename TPixel, typename TFrame>
 void
-SequenceFrameWriter::WriteFrame(std::size_t index, const ImageType * frame)
+SequenceFrameWriter::Put(std::size_t index, const TFrame * frame)
 {
-  CheckFrame(index, frame, false);
+  std::vector<TPixel> slice(frame->GetLargestPossibleRegion().GetNumberOfPixels());
+  ConvertPixels(frame, slice.data());
+  const auto & path = m_Output->TemporaryPath();
   try
   {
-    if (m_Pixel == Pixel::UInt8)
+    if (!m_Slices)
     {
-      PasteFrame<unsigned char>(m_Output->TemporaryPath(), frame, index, m_Timestamps, m_Count == 0);
+      // ITK writes the geometry; the time stamps, a line a frame, are added here (uraftMetaImageSlices.h: why).
+      const auto header = path.parent_path() / ("header-" + path.filename().string());
+      WriteGeometryHeader<TPixel>(header, frame, m_Timestamps);
+      std::vector<std::string> lines;
+      for (std::size_t i = 0; i < m_Timestamps.size(); ++i)
+      {
+        lines.push_back(detail::TimestampKey(i) + " = " + detail::ExactText(m_Timestamps[i]));
+      }
+      auto slices = detail::MetaImageSlices::Create(path, header, lines, slice.size() * sizeof(TPixel), m_Timestamps.size());
+      std::filesystem::remove(header); // the output folder must hold only the file at Commit
+      m_Slices = std::make_unique<detail::MetaImageSlices>(slices);
     }
-    else
-    {
-      PasteFrame<float>(m_Output->TemporaryPath(), frame, index, m_Timestamps, m_Count == 0);
-    }
+    m_Slices->Write(index, slice.data());
   }
   catch (const itk::ExceptionObject & error)
   {
     throw std::runtime_error("cannot write " + m_Output->Target().string() + ": " + error.GetDescription());
+  }
+  catch (const std::exception & error)
+  {
+    throw std::runtime_error("cannot write " + m_Output->Target().string() + ": " + error.what());
+  }
+}
+
+void
+SequenceFrameWriter::WriteFrame(std::size_t index, const ImageType * frame)
+{
+  CheckFrame(index, frame, false);
+  if (m_Pixel == Pixel::UInt8)
+  {
+    Put<unsigned char>(index, frame);
+  }
+  else
+  {
+    Put<float>(index, frame);
   }
   Written(index);
 }
@@ -143,14 +175,7 @@ void
 SequenceFrameWriter::WriteField(std::size_t index, const DisplacementFieldType * field)
 {
   CheckFrame(index, field, true);
-  try
-  {
-    PasteFrame<VectorType>(m_Output->TemporaryPath(), field, index, m_Timestamps, m_Count == 0);
-  }
-  catch (const itk::ExceptionObject & error)
-  {
-    throw std::runtime_error("cannot write " + m_Output->Target().string() + ": " + error.GetDescription());
-  }
+  Put<VectorType>(index, field);
   Written(index);
 }
 

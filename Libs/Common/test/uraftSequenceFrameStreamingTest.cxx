@@ -88,8 +88,11 @@ TEST(SequenceFrameStreaming, FramesReadOneByOneAreThoseOfTheWholeSequence)
   const auto sequence = Sequence();
   WriteSequence(sequence, folder / "s.igs.mha");
   WriteSequence(sequence, folder / "bytes.igs.mha", /*asUInt8=*/true, /*compress=*/true);
-  for (const auto * name : { "s.igs.mha", "bytes.igs.mha" })
+  WriteSequence(sequence, folder / "raw-bytes.igs.mha", /*asUInt8=*/true, /*compress=*/false);
+  WriteSequence(sequence, folder / "detached.mhd"); // data in a .raw beside it: read through ITK
+  for (const auto * name : { "s.igs.mha", "bytes.igs.mha", "raw-bytes.igs.mha", "detached.mhd" })
   {
+    SCOPED_TRACE(name);
     const auto whole = ReadSequence(folder / name);
     const SequenceFrameReader reader(folder / name);
     ASSERT_EQ(reader.NumberOfFrames(), 4u);
@@ -104,6 +107,27 @@ TEST(SequenceFrameStreaming, FramesReadOneByOneAreThoseOfTheWholeSequence)
   EXPECT_TRUE(SequenceFrameReader(folder / "s.igs.mha").ReadsFrameByFrame());
   EXPECT_TRUE(SequenceFrameReader(folder / "bytes.igs.mha").ReadsFrameByFrame()) << "compressed: inflated to a copy";
   EXPECT_EQ(SequenceFrameReader(folder / "s.igs.mha", 10.0).Timestamps().back(), 345.627957123456 + 0.3);
+  fs::remove_all(folder);
+}
+
+TEST(SequenceFrameStreaming, AFileCutShortUnderTheReaderGivesAnErrorForTheFramesItLost)
+{
+  const auto folder = Folder("cut");
+  const auto sequence = Sequence();
+  const auto path = folder / "s.igs.mha";
+  WriteSequence(sequence, path);
+  const SequenceFrameReader reader(path);
+  fs::resize_file(path, fs::file_size(path) - 54 * sizeof(float) / 2); // half of the last frame
+  ExpectSameFrame(reader.ReadFrame(2), sequence.frames[2], 0.0);
+  try
+  {
+    reader.ReadFrame(3);
+    FAIL() << "the lost frame was read";
+  }
+  catch (const std::runtime_error & error)
+  {
+    EXPECT_NE(std::string(error.what()).find("frame 3"), std::string::npos) << error.what();
+  }
   fs::remove_all(folder);
 }
 
