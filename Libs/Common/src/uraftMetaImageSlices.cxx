@@ -38,7 +38,8 @@ std::pair<std::string, std::string> KeyAndValue(const std::string & line)
 }
 
 /** The header lines of a MetaImage before its ElementDataFile line, the stream left at its data; nothing where the
- *  data is compressed, in another file or in the other byte order, or where no ElementDataFile line is found. */
+ *  data is compressed, in another file, behind a HeaderSize or in the other byte order, or where no ElementDataFile
+ *  line is found. */
 std::optional<std::vector<std::string>> LinesBeforeLocalData(std::istream & in)
 {
   // A header has a few lines per frame at most; a file without ElementDataFile within this is not one.
@@ -49,7 +50,7 @@ std::optional<std::vector<std::string>> LinesBeforeLocalData(std::istream & in)
   {
     const auto [key, value] = KeyAndValue(line);
     const bool yes = value == "True" || value == "true" || value == "1";
-    if ((key == "CompressedData" && yes) ||
+    if ((key == "CompressedData" && yes) || (key == "HeaderSize" && value != "0") ||
         ((key == "BinaryDataByteOrderMSB" || key == "ElementByteOrderMSB") && yes != !LittleEndianHost()))
     {
       return std::nullopt;

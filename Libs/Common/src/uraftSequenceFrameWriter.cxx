@@ -128,12 +128,17 @@ SequenceFrameWriter::Put(std::size_t index, const TFrame * frame)
   std::vector<TPixel> slice(frame->GetLargestPossibleRegion().GetNumberOfPixels());
   ConvertPixels(frame, slice.data());
   const auto & path = m_Output->TemporaryPath();
+  // The output folder must hold only the file at Commit: the header ITK writes is removed, whatever happens.
+  const auto header = path.parent_path() / ("header-" + path.filename().string());
+  const auto removeHeader = [&header] {
+    std::error_code ignored;
+    std::filesystem::remove(header, ignored);
+  };
   try
   {
     if (!m_Slices)
     {
       // ITK writes the geometry; the time stamps, a line a frame, are added here (uraftMetaImageSlices.h: why).
-      const auto header = path.parent_path() / ("header-" + path.filename().string());
       WriteGeometryHeader<TPixel>(header, frame, m_Timestamps);
       std::vector<std::string> lines;
       for (std::size_t i = 0; i < m_Timestamps.size(); ++i)
@@ -141,17 +146,19 @@ SequenceFrameWriter::Put(std::size_t index, const TFrame * frame)
         lines.push_back(detail::TimestampKey(i) + " = " + detail::ExactText(m_Timestamps[i]));
       }
       auto slices = detail::MetaImageSlices::Create(path, header, lines, slice.size() * sizeof(TPixel), m_Timestamps.size());
-      std::filesystem::remove(header); // the output folder must hold only the file at Commit
+      removeHeader();
       m_Slices = std::make_unique<detail::MetaImageSlices>(slices);
     }
     m_Slices->Write(index, slice.data());
   }
   catch (const itk::ExceptionObject & error)
   {
+    removeHeader();
     throw std::runtime_error("cannot write " + m_Output->Target().string() + ": " + error.GetDescription());
   }
   catch (const std::exception & error)
   {
+    removeHeader();
     throw std::runtime_error("cannot write " + m_Output->Target().string() + ": " + error.what());
   }
 }
