@@ -22,8 +22,7 @@ class MetaImageSlices;
  *  first inflated, in one pass through zlib, to an uncompressed copy in the temporary folder, read frame by frame
  *  and removed with the reader. Other compressed files cost the whole file for each frame. Uncompressed 8-bit and
  *  float MetaImage frames are read straight from their slice once ITK has read the header, so that a frame costs
- *  the same however long the recording. Frames, geometry and time
- *  stamps are those of ReadSequence. */
+ *  the same however long the recording. Frames, geometry and time stamps are those of ReadSequence. */
 class SequenceFrameReader
 {
 public:

@@ -18,8 +18,8 @@ class MetaImageSlices;
 /** Writes a 2D+t sequence one frame at a time and in any order, PLUS-style as WriteSequence and
  *  WriteDisplacementFieldSequence do (`Seq_FrameNNNN_Timestamp` lines, third spacing the mean frame interval), so
  *  that memory holds one frame: the file is an uncompressed MetaImage whose header ITK writes, and each frame is
- *  written into its slice directly, at a cost that does not grow with the number of frames. The file appears at its path only on Commit(), complete; a writer destroyed before leaves
- *  nothing behind. */
+ *  written into its slice directly, at a cost that does not grow with the number of frames. The file appears at its
+ *  path only on Commit(), complete; a writer destroyed before leaves nothing behind. */
 class SequenceFrameWriter
 {
 public:
