@@ -7,7 +7,6 @@
 
 #include <filesystem>
 #include <iostream>
-#include <mutex>
 #include <sstream>
 #include <string>
 
@@ -16,14 +15,12 @@ namespace uraft::detail
 
 /** ITK's readers (MetaIO, GDCM) print what they dislike (bad headers, short pixel data) on std::cerr, several
  *  lines of it, before they throw or carry on; while a file is read that text is kept here instead, so that a
- *  module's error stays one line. std::cerr is the process's, so captures take turns: a compensation's parallel
- *  runs read frames from several threads. */
+ *  module's error stays one line. */
 class ConsoleCapture
 {
 public:
   ConsoleCapture()
-    : m_Turn(Turns())
-    , m_Previous(std::cerr.rdbuf(m_Text.rdbuf()))
+    : m_Previous(std::cerr.rdbuf(m_Text.rdbuf()))
   {}
   ~ConsoleCapture() { std::cerr.rdbuf(m_Previous); }
   ConsoleCapture(const ConsoleCapture &) = delete;
@@ -48,14 +45,6 @@ public:
   bool Printed(const std::string & words) const { return m_Text.str().find(words) != std::string::npos; }
 
 private:
-  /** Recursive: a reader may read a frame while it captures its header's messages. */
-  static std::recursive_mutex & Turns()
-  {
-    static std::recursive_mutex turns;
-    return turns;
-  }
-
-  std::lock_guard<std::recursive_mutex> m_Turn;
   std::ostringstream m_Text;
   std::streambuf * m_Previous;
 };
