@@ -45,8 +45,18 @@ public:
   ImageType::Pointer ReadFrame(std::size_t index) const;
 
 private:
-  std::filesystem::path m_Path;         ///< the file the frames are read from: the input, or its inflated copy
-  std::filesystem::path m_InflatedCopy; ///< the copy's folder, removed with the reader; empty without a copy
+  /** A folder removed with its owner, also when the owner's constructor throws; empty for none. */
+  struct OwnedFolder
+  {
+    std::filesystem::path path;
+    OwnedFolder() = default;
+    OwnedFolder(const OwnedFolder &) = delete;
+    OwnedFolder & operator=(const OwnedFolder &) = delete;
+    ~OwnedFolder();
+  };
+
+  std::filesystem::path m_Path; ///< the file the frames are read from: the input, or its inflated copy
+  OwnedFolder m_InflatedCopy;   ///< the copy's folder
   itk::ImageIOBase::Pointer m_IO;
   std::vector<double> m_Timestamps;
   bool m_UInt8 = false;

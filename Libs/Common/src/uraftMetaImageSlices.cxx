@@ -21,22 +21,6 @@ bool LittleEndianHost()
   return first == 1;
 }
 
-/** "Key = value" of a header line, both trimmed. */
-std::pair<std::string, std::string> KeyAndValue(const std::string & line)
-{
-  const auto trim = [](std::string text) {
-    text.erase(0, text.find_first_not_of(" \t"));
-    text.erase(text.find_last_not_of(" \t\r") + 1);
-    return text;
-  };
-  const auto equals = line.find('=');
-  if (equals == std::string::npos)
-  {
-    return { trim(line), {} };
-  }
-  return { trim(line.substr(0, equals)), trim(line.substr(equals + 1)) };
-}
-
 /** The header lines of a MetaImage before its ElementDataFile line, the stream left at its data; nothing where the
  *  data is compressed, in another file, behind a HeaderSize or in the other byte order, or where no ElementDataFile
  *  line is found. */
@@ -48,7 +32,7 @@ std::optional<std::vector<std::string>> LinesBeforeLocalData(std::istream & in)
   std::string line;
   while (lines.size() < MaximumHeaderLines && std::getline(in, line))
   {
-    const auto [key, value] = KeyAndValue(line);
+    const auto [key, value] = HeaderKeyAndValue(line);
     const bool yes = value == "True" || value == "true" || value == "1";
     if ((key == "CompressedData" && yes) || (key == "HeaderSize" && value != "0") ||
         ((key == "BinaryDataByteOrderMSB" || key == "ElementByteOrderMSB") && yes != !LittleEndianHost()))
@@ -65,6 +49,21 @@ std::optional<std::vector<std::string>> LinesBeforeLocalData(std::istream & in)
 }
 
 } // namespace
+
+std::pair<std::string, std::string> HeaderKeyAndValue(const std::string & line)
+{
+  const auto trim = [](std::string text) {
+    text.erase(0, text.find_first_not_of(" \t"));
+    text.erase(text.find_last_not_of(" \t\r") + 1);
+    return text;
+  };
+  const auto equals = line.find('=');
+  if (equals == std::string::npos)
+  {
+    return { trim(line), {} };
+  }
+  return { trim(line.substr(0, equals)), trim(line.substr(equals + 1)) };
+}
 
 std::optional<MetaImageSlices> MetaImageSlices::Open(const std::filesystem::path & path, std::size_t sliceBytes)
 {

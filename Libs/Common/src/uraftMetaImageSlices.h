@@ -7,10 +7,14 @@
 #include <filesystem>
 #include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace uraft::detail
 {
+
+/** "Key = value" of a MetaImage header line, both trimmed (a line without "=" is all key). */
+std::pair<std::string, std::string> HeaderKeyAndValue(const std::string & line);
 
 /** The slices of an uncompressed MetaImage whose data follows its header (`ElementDataFile = LOCAL`) in this
  *  machine's byte order, read and written as raw bytes. ITK's MetaImageIO parses the whole header again for every

@@ -70,7 +70,7 @@ void InflateMetaImage(const std::filesystem::path & path, const std::filesystem:
   std::filesystem::path dataFile;
   for (std::string line; std::getline(in, line);)
   {
-    const std::string key = line.substr(0, line.find_first_of(" =\r"));
+    const auto [key, value] = detail::HeaderKeyAndValue(line);
     if (key == "CompressedDataSize")
     {
       continue; // no longer true, and not needed
@@ -82,9 +82,6 @@ void InflateMetaImage(const std::filesystem::path & path, const std::filesystem:
     }
     if (key == "ElementDataFile")
     {
-      std::string value = line.substr(line.find('=') + 1);
-      value.erase(0, value.find_first_not_of(' '));
-      value.erase(value.find_last_not_of(" \r") + 1);
       dataFile = value == "LOCAL" ? std::filesystem::path() : path.parent_path() / value;
       out << "ElementDataFile = LOCAL\n";
       break;
@@ -195,11 +192,11 @@ SequenceFrameReader::SequenceFrameReader(const std::filesystem::path & path, dou
   }
   if (!m_Streamed && dynamic_cast<itk::MetaImageIO *>(m_IO.GetPointer()))
   {
-    m_InflatedCopy = NewTemporaryFolder();
+    m_InflatedCopy.path = NewTemporaryFolder(); // removed by its member's destructor should this constructor throw
+    m_Path = m_InflatedCopy.path / "sequence.mha";
+    InflateMetaImage(path, m_Path, static_cast<std::size_t>(m_IO->GetImageSizeInBytes()));
     try
     {
-      m_Path = m_InflatedCopy / "sequence.mha";
-      InflateMetaImage(path, m_Path, static_cast<std::size_t>(m_IO->GetImageSizeInBytes()));
       m_IO = itk::MetaImageIO::New();
       m_IO->SetFileName(m_Path.string());
       m_IO->ReadImageInformation();
@@ -207,15 +204,7 @@ SequenceFrameReader::SequenceFrameReader(const std::filesystem::path & path, dou
     }
     catch (const itk::ExceptionObject & exception)
     {
-      std::error_code ignored;
-      std::filesystem::remove_all(m_InflatedCopy, ignored);
       throw std::runtime_error("cannot read " + path.string() + ": " + console.Reason(exception.GetDescription()));
-    }
-    catch (...)
-    {
-      std::error_code ignored;
-      std::filesystem::remove_all(m_InflatedCopy, ignored);
-      throw;
     }
   }
   const bool rawPixels = m_IO->GetComponentType() == itk::IOComponentEnum::UCHAR ||
@@ -225,19 +214,10 @@ SequenceFrameReader::SequenceFrameReader(const std::filesystem::path & path, dou
     const std::size_t sliceBytes = m_IO->GetDimensions(0) * m_IO->GetDimensions(1) * m_IO->GetComponentSize();
     if (auto slices = detail::MetaImageSlices::Open(m_Path, sliceBytes))
     {
-      try
-      {
-        const ImageType::Pointer first = ReadFrame(0); // through ITK: the frames' geometry as ITK reads it
-        m_FrameGrid = ImageType::New();
-        m_FrameGrid->CopyInformation(first);
-        m_FrameGrid->SetRegions(first->GetLargestPossibleRegion());
-      }
-      catch (...)
-      {
-        std::error_code ignored;
-        std::filesystem::remove_all(m_InflatedCopy, ignored); // no destructor runs: leave no copy
-        throw;
-      }
+      const ImageType::Pointer first = ReadFrame(0); // through ITK: the frames' geometry as ITK reads it
+      m_FrameGrid = ImageType::New();
+      m_FrameGrid->CopyInformation(first);
+      m_FrameGrid->SetRegions(first->GetLargestPossibleRegion());
       m_Slices = std::make_unique<detail::MetaImageSlices>(*slices);
     }
   }
@@ -251,12 +231,14 @@ SequenceFrameReader::SequenceFrameReader(const std::filesystem::path & path, dou
   }
 }
 
-SequenceFrameReader::~SequenceFrameReader()
+SequenceFrameReader::~SequenceFrameReader() = default;
+
+SequenceFrameReader::OwnedFolder::~OwnedFolder()
 {
-  if (!m_InflatedCopy.empty())
+  if (!path.empty())
   {
     std::error_code ignored;
-    std::filesystem::remove_all(m_InflatedCopy, ignored);
+    std::filesystem::remove_all(path, ignored);
   }
 }
 

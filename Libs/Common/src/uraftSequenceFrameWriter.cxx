@@ -9,6 +9,8 @@
 #include <cmath>
 #include <stdexcept>
 #include <string>
+#include <type_traits>
+#include <vector>
 
 namespace uraft
 {
@@ -61,6 +63,33 @@ WriteGeometryHeader(const std::filesystem::path & path, const TFrame * frame, co
   writer->SetUseCompression(false);
   writer->SetIORegion(ioRegion); // the header of the whole stack, and one slice of data
   writer->Update();
+}
+
+/** The file at `path`, of `timestamps.size()` zero frames on `frame`'s grid, ready for its slices. ITK writes the
+ *  geometry; the time stamps, a line a frame, are added here (uraftMetaImageSlices.h says why). */
+template <typename TPixel, typename TFrame>
+std::unique_ptr<detail::MetaImageSlices>
+CreateSequenceFile(const std::filesystem::path & path, const TFrame * frame, const std::vector<double> & timestamps)
+{
+  // The output folder must hold only the file at Commit: ITK's header goes, whatever happens.
+  struct Removal
+  {
+    std::filesystem::path path;
+    ~Removal()
+    {
+      std::error_code ignored;
+      std::filesystem::remove(path, ignored);
+    }
+  } header{ path.parent_path() / ("header-" + path.filename().string()) };
+  WriteGeometryHeader<TPixel>(header.path, frame, timestamps);
+  std::vector<std::string> lines;
+  for (std::size_t i = 0; i < timestamps.size(); ++i)
+  {
+    lines.push_back(detail::TimestampKey(i) + " = " + detail::ExactText(timestamps[i]));
+  }
+  const std::size_t sliceBytes = frame->GetLargestPossibleRegion().GetNumberOfPixels() * sizeof(TPixel);
+  return std::make_unique<detail::MetaImageSlices>(
+    detail::MetaImageSlices::Create(path, header.path, lines, sliceBytes, timestamps.size()));
 }
 
 } // namespace
@@ -125,40 +154,29 @@ template <typename TPixel, typename TFrame>
 void
 SequenceFrameWriter::Put(std::size_t index, const TFrame * frame)
 {
-  std::vector<TPixel> slice(frame->GetLargestPossibleRegion().GetNumberOfPixels());
-  ConvertPixels(frame, slice.data());
-  const auto & path = m_Output->TemporaryPath();
-  // The output folder must hold only the file at Commit: the header ITK writes is removed, whatever happens.
-  const auto header = path.parent_path() / ("header-" + path.filename().string());
-  const auto removeHeader = [&header] {
-    std::error_code ignored;
-    std::filesystem::remove(header, ignored);
-  };
   try
   {
     if (!m_Slices)
     {
-      // ITK writes the geometry; the time stamps, a line a frame, are added here (uraftMetaImageSlices.h: why).
-      WriteGeometryHeader<TPixel>(header, frame, m_Timestamps);
-      std::vector<std::string> lines;
-      for (std::size_t i = 0; i < m_Timestamps.size(); ++i)
-      {
-        lines.push_back(detail::TimestampKey(i) + " = " + detail::ExactText(m_Timestamps[i]));
-      }
-      auto slices = detail::MetaImageSlices::Create(path, header, lines, slice.size() * sizeof(TPixel), m_Timestamps.size());
-      removeHeader();
-      m_Slices = std::make_unique<detail::MetaImageSlices>(slices);
+      m_Slices = CreateSequenceFile<TPixel>(m_Output->TemporaryPath(), frame, m_Timestamps);
     }
-    m_Slices->Write(index, slice.data());
+    if constexpr (std::is_same_v<TPixel, typename TFrame::PixelType>)
+    {
+      m_Slices->Write(index, frame->GetBufferPointer());
+    }
+    else
+    {
+      std::vector<TPixel> slice(frame->GetLargestPossibleRegion().GetNumberOfPixels());
+      ConvertPixels(frame, slice.data());
+      m_Slices->Write(index, slice.data());
+    }
   }
   catch (const itk::ExceptionObject & error)
   {
-    removeHeader();
     throw std::runtime_error("cannot write " + m_Output->Target().string() + ": " + error.GetDescription());
   }
   catch (const std::exception & error)
   {
-    removeHeader();
     throw std::runtime_error("cannot write " + m_Output->Target().string() + ": " + error.what());
   }
 }

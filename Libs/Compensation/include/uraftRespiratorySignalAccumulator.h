@@ -22,9 +22,9 @@ namespace uraft
 class RespiratorySignalAccumulator
 {
 public:
-  /** For `frames` fields on `grid`'s grid, over `region`. Throws std::invalid_argument for no frame or a region
-   *  without pixels. */
-  RespiratorySignalAccumulator(const DisplacementFieldType * grid, std::size_t frames, RespiratorySignalMethod method,
+  /** For `frames` fields on `grid`'s grid (any image of it; only its geometry is kept), over `region`. Throws
+   *  std::invalid_argument for no frame or a region without pixels. */
+  RespiratorySignalAccumulator(const itk::ImageBase<2> * grid, std::size_t frames, RespiratorySignalMethod method,
                                const MetricRegion & region = {});
 
   /** Field `index`, on the grid. */
@@ -36,7 +36,7 @@ public:
   std::size_t SampledPixels() const { return m_Pixels.size(); }
 
 private:
-  const DisplacementFieldType * m_Grid;
+  ImageType::Pointer m_Grid; ///< the fields' geometry, without pixels
   RespiratorySignalMethod m_Method;
   std::vector<std::size_t> m_Pixels;
   double m_Axial[2];

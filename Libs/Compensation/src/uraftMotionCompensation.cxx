@@ -458,8 +458,7 @@ public:
     : m_Parameters(parameters)
     , m_Measures(measures)
     , m_Reference(reference)
-    , m_Grid(ZeroField(reference))
-    , m_Signal(m_Grid, source.NumberOfFrames(), parameters.signalMethod, parameters.region)
+    , m_Signal(reference, source.NumberOfFrames(), parameters.signalMethod, parameters.region)
   {
     if (parameters.computeFrequencyMap)
     {
@@ -532,13 +531,10 @@ public:
     }
   }
 
-  const DisplacementFieldType * Grid() const { return m_Grid; }
-
 private:
   const CompensationParameters & m_Parameters;
   CompensationMeasures & m_Measures;
   ImageType::ConstPointer m_Reference;
-  DisplacementFieldType::Pointer m_Grid;
   RespiratorySignalAccumulator m_Signal;
   std::optional<FrequencyMapAccumulator> m_Map;
   double m_LargestMotion = 0.0;

@@ -20,7 +20,7 @@ constexpr std::size_t PixelFrames = 1u << 22; // samples kept up to GramFrames f
 constexpr std::size_t CovariancePixels = 512;
 
 /** Linear indices of the region's pixels, on a sub-grid of at most `maximum` pixels. */
-std::vector<std::size_t> SamplePixels(const DisplacementFieldType * grid, const MetricRegion & region,
+std::vector<std::size_t> SamplePixels(const itk::ImageBase<2> * grid, const MetricRegion & region,
                                       std::size_t maximum)
 {
   const auto size = grid->GetLargestPossibleRegion().GetSize();
@@ -65,12 +65,14 @@ std::vector<std::size_t> SamplePixels(const DisplacementFieldType * grid, const 
 
 } // namespace
 
-RespiratorySignalAccumulator::RespiratorySignalAccumulator(const DisplacementFieldType * grid, std::size_t frames,
+RespiratorySignalAccumulator::RespiratorySignalAccumulator(const itk::ImageBase<2> * grid, std::size_t frames,
                                                            RespiratorySignalMethod method, const MetricRegion & region)
-  : m_Grid(grid)
+  : m_Grid(ImageType::New())
   , m_Method(method)
   , m_MeanAxial(frames, 0.0)
 {
+  m_Grid->CopyInformation(grid);
+  m_Grid->SetRegions(grid->GetLargestPossibleRegion());
   if (frames == 0)
   {
     throw std::invalid_argument("the displacement-field sequence is empty");
