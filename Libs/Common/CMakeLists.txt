@@ -10,6 +10,7 @@ endif()
 find_package(ZLIB REQUIRED) # inflates compressed MetaImage sequences for reading frame by frame
 add_library(URAFTCommon STATIC
   src/uraftFrameWarp.cxx
+  src/uraftFrameRate.cxx
   src/uraftImageTypes.cxx
   src/uraftSequenceIO.cxx
   src/uraftSequenceFrameReader.cxx
@@ -27,7 +28,7 @@ if(BUILD_TESTING)
   # Unit tests of the library; append further test sources to this list.
   set(URAFTCommonTests_SOURCES
     test/uraftSequenceIOTest.cxx test/uraftSequenceFrameStreamingTest.cxx test/uraftImageIOTest.cxx
-    test/uraftAtomicOutputTest.cxx)
+    test/uraftAtomicOutputTest.cxx test/uraftFrameRateTest.cxx)
   uraft_add_gtest(URAFTCommonTests
     SOURCES ${URAFTCommonTests_SOURCES}
     LIBRARIES URAFTCommon opencv_core opencv_videoio)

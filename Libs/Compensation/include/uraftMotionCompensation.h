@@ -54,7 +54,7 @@ struct CompensationParameters
   RespiratorySignalMethod signalMethod = RespiratorySignalMethod::PrincipalComponent;
   /** Point (mm, physical) whose displacement is followed through the sequence; unset: the image centre. */
   std::optional<itk::Point<double, 2>> trackPoint;
-  /** Frames per second of the analysis; <= 0: the sequence's (ImageSequence::FrameRate). */
+  /** Frames per second of the analysis; <= 0: the sequence's (FrameRate of its time stamps). */
   double frameRate = 0.0;
 };
 
@@ -167,13 +167,19 @@ struct CompensatedFrame
 /** Receives every frame's results, in any order, one call at a time. */
 using CompensatedFrameSink = std::function<void(const CompensatedFrame &)>;
 
+/** Throws std::invalid_argument for what CompensateRespiratoryMotion cannot use: fewer than two frames, a reference
+ *  frame out of range, time stamps that are not one per frame or give no positive frame rate (unless
+ *  parameters.frameRate is set), a tracked point outside the reference frame. Reads the reference frame and
+ *  registers nothing, so that a caller can check before costly work of its own. */
+void CheckCompensationInput(const FrameSource & source, const CompensationParameters & parameters);
+
 /** The whole respiratory motion compensation of a 2D+t sequence: registration of every frame to the reference,
  *  warping, residual registration, mean displacements before/after, respiratory signal and spectrum (rate in the
  *  physiological band), per-pixel dominant frequency and the displacement of the tracked point. Streams: each frame
  *  is read, registered (in the runs and order of RegisterSequence), warped, measured and handed to `sink`, and
  *  only the analysis's running sums (RespiratorySignalAccumulator, FrequencyMapAccumulator) outlive it, so that the
- *  memory does not grow with the sequence. Needs at least two frames on one grid and a positive frame rate; throws
- *  std::invalid_argument otherwise, before any registration. */
+ *  memory does not grow with the sequence. Throws std::invalid_argument for frames on different grids and, before
+ *  any registration, for what CheckCompensationInput refuses. */
 CompensationMeasures CompensateRespiratoryMotion(const FrameSource & source, const CompensationParameters & parameters,
                                                  const CompensatedFrameSink & sink,
                                                  const CompensationProgressCallback & callback = {});

@@ -2,6 +2,7 @@
 
 #include "uraftFlowEstimator.h"
 #include "uraftForwardBackwardConfidence.h"
+#include "uraftFrameRate.h"
 #include "uraftFrequencyMapAccumulator.h"
 #include "uraftImageIO.h"
 #include "uraftRegistrationMetrics.h"
@@ -9,6 +10,7 @@
 
 #include "itkImageRegionConstIterator.h"
 #include "itkImageRegionIterator.h"
+#include "itkLinearInterpolateImageFunction.h"
 #include "itkMultiThreaderBase.h"
 #include "itkVectorLinearInterpolateImageFunction.h"
 
@@ -357,9 +359,9 @@ private:
   std::size_t m_StepsDone = 0;
 };
 
-/** Refuses a sequence, frame rate or tracked point the compensation cannot use, before any registration; returns the
- *  measures with their frame rate, time stamps and tracked point set, and their per-frame vectors sized. */
-CompensationMeasures CheckCompensationInput(const FrameSource & source, const CompensationParameters & parameters)
+} // namespace
+
+void CheckCompensationInput(const FrameSource & source, const CompensationParameters & parameters)
 {
   const std::size_t n = source.NumberOfFrames();
   CheckReferenceFrame(n, parameters.referenceFrame);
@@ -371,18 +373,39 @@ CompensationMeasures CheckCompensationInput(const FrameSource & source, const Co
   {
     throw std::invalid_argument("the sequence needs one time stamp per frame");
   }
-  CompensationMeasures measures;
-  measures.timestamps = source.Timestamps();
-  ImageSequence timing;
-  timing.timestamps = source.Timestamps();
-  measures.frameRate = parameters.frameRate > 0.0 ? parameters.frameRate : timing.FrameRate();
-  if (!(measures.frameRate > 0.0) || !std::isfinite(measures.frameRate))
+  const double frameRate = parameters.frameRate > 0.0 ? parameters.frameRate : FrameRate(source.Timestamps());
+  if (!(frameRate > 0.0) || !std::isfinite(frameRate))
   {
     throw std::invalid_argument("the frame rate must be positive (check the time stamps or give a frame rate)");
   }
-  const ImageType::ConstPointer reference = source.Frame(parameters.referenceFrame);
-  measures.trackPoint = parameters.trackPoint ? *parameters.trackPoint : GridCentre(reference);
-  PointDisplacement(ZeroField(reference), measures.trackPoint); // throws for a point outside the image
+  if (parameters.trackPoint)
+  {
+    auto interpolator = itk::LinearInterpolateImageFunction<ImageType, double>::New();
+    interpolator->SetInputImage(source.Frame(parameters.referenceFrame));
+    if (!interpolator->IsInsideBuffer(*parameters.trackPoint))
+    {
+      std::ostringstream message;
+      message << "the point (" << (*parameters.trackPoint)[0] << ", " << (*parameters.trackPoint)[1]
+              << ") mm lies outside the image";
+      throw std::invalid_argument(message.str());
+    }
+  }
+}
+
+namespace
+{
+
+/** The measures of a checked input with their frame rate, time stamps and tracked point set, and their per-frame
+ *  vectors sized. */
+CompensationMeasures InitialMeasures(const FrameSource & source, const CompensationParameters & parameters)
+{
+  CheckCompensationInput(source, parameters);
+  const std::size_t n = source.NumberOfFrames();
+  CompensationMeasures measures;
+  measures.timestamps = source.Timestamps();
+  measures.frameRate = parameters.frameRate > 0.0 ? parameters.frameRate : FrameRate(measures.timestamps);
+  measures.trackPoint =
+    parameters.trackPoint ? *parameters.trackPoint : GridCentre(source.Frame(parameters.referenceFrame));
   measures.meanDisplacementBefore.assign(n, 0.0);
   measures.trackedBefore.assign(n, 0.0);
   if (parameters.computeResidual)
@@ -546,7 +569,7 @@ CompensationMeasures CompensateRespiratoryMotion(const FrameSource & source, con
                                                  const CompensatedFrameSink & sink,
                                                  const CompensationProgressCallback & callback)
 {
-  CompensationMeasures measures = CheckCompensationInput(source, parameters);
+  CompensationMeasures measures = InitialMeasures(source, parameters);
   const ImageType::ConstPointer reference = source.Frame(parameters.referenceFrame);
 
   // Load: one method (one network) for the registration and the residual registration.

@@ -527,4 +527,28 @@ TEST(MotionCompensation, BadInputsFailBeforeAnyWork)
   EXPECT_THROW(CompensateRespiratoryMotion(simulation.sequence, parameters), std::invalid_argument);
 }
 
+TEST(MotionCompensation, TheInputCheckRefusesWhatTheCompensationWouldAndAcceptsTheRest)
+{
+  const RespiratorySimulation simulation = SimulateRespiratoryUltrasound(Breathing(Tissue::Liver, 3));
+  CompensationParameters parameters;
+  EXPECT_NO_THROW(CheckCompensationInput(InMemoryFrameSource(simulation.sequence), parameters));
+
+  ImageSequence frozen = simulation.sequence;
+  frozen.timestamps.assign(3, 1.0);
+  EXPECT_THROW(CheckCompensationInput(InMemoryFrameSource(frozen), parameters), std::invalid_argument);
+  parameters.frameRate = 8.0; // a given rate replaces the time stamps'
+  EXPECT_NO_THROW(CheckCompensationInput(InMemoryFrameSource(frozen), parameters));
+
+  parameters.referenceFrame = 3;
+  EXPECT_THROW(CheckCompensationInput(InMemoryFrameSource(simulation.sequence), parameters), std::invalid_argument);
+  parameters.referenceFrame = 0;
+
+  // The first pixel's centre is inside, a point a pixel beyond it is not.
+  const ImageType * reference = simulation.sequence.frames[0];
+  parameters.trackPoint = reference->GetOrigin();
+  EXPECT_NO_THROW(CheckCompensationInput(InMemoryFrameSource(simulation.sequence), parameters));
+  (*parameters.trackPoint)[0] -= reference->GetSpacing()[0];
+  EXPECT_THROW(CheckCompensationInput(InMemoryFrameSource(simulation.sequence), parameters), std::invalid_argument);
+}
+
 } // namespace

@@ -42,6 +42,10 @@ int64_t LargestImageBody(std::size_t pixels)
 FrameReceiver::FrameReceiver(const Settings & settings)
   : m_Settings(settings)
 {
+  if (settings.bufferedFrames == 0)
+  {
+    throw std::invalid_argument("the frame receiver needs at least one buffered frame");
+  }
   igtl::Object::GlobalWarningDisplayOff(); // the library's multi-line messages: the error below says it in one
   auto socket = InterruptibleSocket::New();
   if (socket->ConnectToServer(settings.host.c_str(), settings.port) != 0)
@@ -142,11 +146,12 @@ FrameReceiver::Receive()
       continue;
     }
     ++m_Received;
-    if (m_Newest)
+    m_Buffered.push_back(std::move(*frame));
+    if (m_Buffered.size() > m_Settings.bufferedFrames)
     {
-      ++m_Dropped; // the consumer never took it
+      m_Buffered.pop_front(); // the consumer never took it
+      ++m_Dropped;
     }
-    m_Newest = std::move(frame);
     m_Arrived.notify_one();
   }
   const std::lock_guard<std::mutex> lock(m_Lock);
@@ -156,12 +161,16 @@ FrameReceiver::Receive()
 }
 
 std::optional<ReceivedFrame>
-FrameReceiver::TakeNewest(std::chrono::milliseconds timeout)
+FrameReceiver::TakeNext(std::chrono::milliseconds timeout)
 {
   std::unique_lock<std::mutex> lock(m_Lock);
-  m_Arrived.wait_for(lock, timeout, [this] { return m_Newest.has_value() || m_Ended; });
-  std::optional<ReceivedFrame> frame;
-  frame.swap(m_Newest);
+  m_Arrived.wait_for(lock, timeout, [this] { return !m_Buffered.empty() || m_Ended; });
+  if (m_Buffered.empty())
+  {
+    return std::nullopt;
+  }
+  ReceivedFrame frame = std::move(m_Buffered.front());
+  m_Buffered.pop_front();
   return frame;
 }
 

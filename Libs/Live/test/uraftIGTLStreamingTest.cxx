@@ -92,12 +92,45 @@ TEST(IGTLStreaming, TheReceiverKeepsTheNewestFrameAndCountsTheOthersDropped)
   {
     std::this_thread::sleep_for(10ms);
   }
-  const auto frame = receiver.TakeNewest(1s);
+  const auto frame = receiver.TakeNext(1s);
   ASSERT_TRUE(frame);
   EXPECT_EQ(frame->image->GetBufferPointer()[0], 10.0f);
   EXPECT_EQ(receiver.FramesReceived(), 11u);
   EXPECT_EQ(receiver.FramesDropped(), 10u);
-  EXPECT_FALSE(receiver.TakeNewest(50ms)); // nothing newer
+  EXPECT_FALSE(receiver.TakeNext(50ms)); // nothing newer
+}
+
+TEST(IGTLStreaming, ABufferOfSeveralFramesGivesTheNewestOnesOldestFirst)
+{
+  TestServer server;
+  FrameReceiver::Settings settings = At(server.port);
+  settings.bufferedFrames = 3;
+  FrameReceiver receiver(settings);
+  server.Accept();
+  for (int i = 0; i < 5; ++i)
+  {
+    server.Send(ToImageMessage(Frame(16, static_cast<float>(i)), "Image", i));
+  }
+  const auto deadline = std::chrono::steady_clock::now() + 5s;
+  while (receiver.FramesReceived() < 5 && std::chrono::steady_clock::now() < deadline)
+  {
+    std::this_thread::sleep_for(10ms);
+  }
+  for (float value : { 2.0f, 3.0f, 4.0f })
+  {
+    const auto frame = receiver.TakeNext(1s);
+    ASSERT_TRUE(frame);
+    EXPECT_EQ(frame->image->GetBufferPointer()[0], value);
+  }
+  EXPECT_FALSE(receiver.TakeNext(50ms));
+  EXPECT_EQ(receiver.FramesDropped(), 2u);
+}
+
+TEST(IGTLStreaming, AReceiverWithoutABufferIsRefused)
+{
+  FrameReceiver::Settings settings = At(1);
+  settings.bufferedFrames = 0;
+  EXPECT_THROW(FrameReceiver{ settings }, std::invalid_argument);
 }
 
 TEST(IGTLStreaming, MalformedMessagesAreSkippedAndTheStreamGoesOn)
@@ -126,7 +159,7 @@ TEST(IGTLStreaming, MalformedMessagesAreSkippedAndTheStreamGoesOn)
   // Then a good frame.
   server.Send(ToImageMessage(Frame(16, 4.0f), "Image", 4.0));
 
-  const auto frame = receiver.TakeNewest(5s);
+  const auto frame = receiver.TakeNext(5s);
   ASSERT_TRUE(frame);
   EXPECT_EQ(frame->image->GetBufferPointer()[0], 4.0f);
   EXPECT_EQ(receiver.MessagesRejected(), 3u);
@@ -148,8 +181,8 @@ TEST(IGTLStreaming, TheEndOfTheInputIsReported)
     std::this_thread::sleep_for(10ms);
   }
   EXPECT_TRUE(receiver.Ended());
-  EXPECT_TRUE(receiver.TakeNewest(0ms)); // the last frame can still be taken
-  EXPECT_FALSE(receiver.TakeNewest(0ms));
+  EXPECT_TRUE(receiver.TakeNext(0ms)); // the last frame can still be taken
+  EXPECT_FALSE(receiver.TakeNext(0ms));
 }
 
 TEST(IGTLStreaming, AnUnreachableServerIsAClearError)

@@ -12,6 +12,7 @@
 #include "uraftSequenceIO.h"
 #include "uraftSlidingRespiration.h"
 
+#include "itkLinearInterpolateImageFunction.h"
 #include "itkMultiThreaderBase.h"
 #include "itkVectorLinearInterpolateImageFunction.h"
 
@@ -70,6 +71,7 @@ LiveSettings ReadSettings(const cli::Arguments & a)
   }
   settings.input.device = a.GetString("inputDevice");
   settings.input.maximumFramePixels = static_cast<std::size_t>(a.GetInt("maximumFramePixels"));
+  settings.input.bufferedFrames = static_cast<std::size_t>(a.GetInt("bufferedFrames"));
   settings.outputPort = a.GetInt("outputPort");
   settings.reconnect = a.GetBool("reconnect");
   settings.maximumFrames = static_cast<std::size_t>(a.GetInt("maximumFrames"));
@@ -214,8 +216,8 @@ private:
 
   void CheckTrackPoint() const
   {
-    auto interpolator = itk::VectorLinearInterpolateImageFunction<DisplacementFieldType, double>::New();
-    interpolator->SetInputImage(ZeroField());
+    auto interpolator = itk::LinearInterpolateImageFunction<ImageType, double>::New();
+    interpolator->SetInputImage(m_Reference);
     if (!interpolator->IsInsideBuffer(m_TrackPoint))
     {
       throw std::runtime_error("--trackPoint lies outside the reference frame");
@@ -273,10 +275,10 @@ int main(int argc, char * argv[])
     };
     std::vector<double> latencies;
 
-    // Process the newest frame, until the frames wanted are done, the input ends or a signal stops the run.
+    // Process the buffered frames, until the frames wanted are done, the input ends or a signal stops the run.
     while (!StopRequested && (settings.maximumFrames == 0 || compensation.Processed() < settings.maximumFrames))
     {
-      auto frame = receiver->TakeNewest(200ms);
+      auto frame = receiver->TakeNext(200ms);
       for (const std::string & event : receiver->TakeEvents())
       {
         std::cerr << event << std::endl;

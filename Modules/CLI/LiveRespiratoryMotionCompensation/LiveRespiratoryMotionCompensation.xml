@@ -69,6 +69,18 @@
         <step>1</step>
       </constraints>
     </integer>
+    <integer>
+      <name>bufferedFrames</name>
+      <label>Buffered frames</label>
+      <description><![CDATA[Frames held while a registration runs: 1 registers the newest and drops the ones it missed; more absorb short stalls, at up to one frame interval of latency each.]]></description>
+      <longflag>bufferedFrames</longflag>
+      <default>1</default>
+      <constraints>
+        <minimum>1</minimum>
+        <maximum>10000</maximum>
+        <step>1</step>
+      </constraints>
+    </integer>
     <file fileExtensions=".igs.mha,.mha,.nrrd">
       <name>outputSequence</name>
       <label>Recorded sequence</label>

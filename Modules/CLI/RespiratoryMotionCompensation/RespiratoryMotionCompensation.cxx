@@ -285,24 +285,7 @@ int main(int argc, char * argv[])
     }
     cli::ProgressReporter progress("RespiratoryMotionCompensation", "Respiratory motion compensation");
     const FileFrameSource source(a.GetString("inputSequence"), parameters.frameRate);
-    const std::size_t frames = source.NumberOfFrames();
-    if (frames < 2)
-    {
-      throw std::runtime_error("cannot compensate " + a.GetString("inputSequence") + ": it holds " +
-                               std::to_string(frames) + " frame, at least 2 are needed");
-    }
-    if (parameters.referenceFrame >= frames)
-    {
-      throw std::runtime_error("--referenceFrame " + std::to_string(parameters.referenceFrame) +
-                               " is out of range: the sequence has " + std::to_string(frames) + " frames (0 to " +
-                               std::to_string(frames - 1) + ")");
-    }
-    ImageSequence timing;
-    timing.timestamps = source.Timestamps();
-    if (!(parameters.frameRate > 0.0) && !(timing.FrameRate() > 0.0))
-    {
-      throw std::runtime_error("the sequence's time stamps give no positive frame rate; give --frameRate");
-    }
+    CheckCompensationInput(source, parameters); // before an adaptation of minutes
     if (a.GetInt("adaptationSteps") > 0)
     {
       AdaptNetwork(a, source, parameters);
@@ -311,7 +294,7 @@ int main(int argc, char * argv[])
 
     // A terminal progress bar with an estimated time of arrival for long sequences.
     std::unique_ptr<cli::ProgressBar> bar;
-    if (frames >= 30)
+    if (const std::size_t frames = source.NumberOfFrames(); frames >= 30)
     {
       bar = std::make_unique<cli::ProgressBar>("Registering frames", static_cast<long long>(frames - 1), std::cerr);
     }

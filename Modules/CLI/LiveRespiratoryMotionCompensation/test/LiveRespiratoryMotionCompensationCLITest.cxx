@@ -168,9 +168,9 @@ protected:
 
 TEST_F(LiveCLI, EveryReplayedFrameIsProcessedInOrderAsTheOfflineModuleDoes)
 {
-  // 240 frames at 30 frames/s: 64-pixel frames keep even a busy machine far from dropping one.
+  // 240 frames at 30 frames/s, all buffered: a stall of the machine delays frames but drops none.
   const fs::path sequence = Sequence(240, 64, 30.0);
-  ASSERT_EQ(RunLive(sequence, 30.0, 240), 0) << Text(m_Folder / "live.log");
+  ASSERT_EQ(RunLive(sequence, 30.0, 240, { "--bufferedFrames", "240" }), 0) << Text(m_Folder / "live.log");
   const auto values = ReturnValues(m_Folder / "live.txt");
   EXPECT_EQ(values.at("framesReceived"), 240);
   EXPECT_EQ(values.at("framesProcessed"), 240);

@@ -21,6 +21,7 @@
 #include <set>
 #include <string>
 #include <sys/wait.h>
+#include <tuple>
 #include <vector>
 
 namespace
@@ -445,12 +446,14 @@ TEST_F(RespiratoryMotionCompensationCLI, NonPositiveFrameRateFailsCleanly)
 TEST_F(RespiratoryMotionCompensationCLI, ReferenceFrameOutOfRangeFailsCleanly)
 {
   Simulate(6);
-  for (const auto & [reference, exitCode] : { std::pair{ "6", 1 }, std::pair{ "-1", 2 } })
+  // Beyond the sequence (the compensation's check), then below 0 (the XML's constraint).
+  for (const auto & [reference, exitCode, text] :
+       { std::tuple{ "6", 1, "reference frame 6 is out of range" }, std::tuple{ "-1", 2, "referenceFrame" } })
   {
     auto args = AllOutputs();
     args.insert(args.begin(), { "--inputSequence", Path("input.igs.mha"), "--registrationMethod", "demons",
                                 "--referenceFrame", reference });
-    ExpectCleanFailure(args, exitCode, "referenceFrame");
+    ExpectCleanFailure(args, exitCode, text);
   }
 }
 
