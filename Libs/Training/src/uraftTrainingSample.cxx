@@ -53,12 +53,20 @@ Augment(const TrainingSample & sample, std::mt19937_64 & random, const Augmentat
   {
     out.fixed = out.fixed.flip({ 3 });
     out.moving = out.moving.flip({ 3 });
+    const auto mirrored = [](const torch::Tensor & flow) {
+      return flow.flip({ 3 }) * torch::tensor({ -1.0f, 1.0f }).view({ 1, 2, 1, 1 });
+    };
     if (out.trueFlow.defined())
     {
-      out.trueFlow = out.trueFlow.flip({ 3 }) * torch::tensor({ -1.0f, 1.0f }).view({ 1, 2, 1, 1 });
+      out.trueFlow = mirrored(out.trueFlow);
+    }
+    if (out.teacherFlow.defined())
+    {
+      out.teacherFlow = mirrored(out.teacherFlow);
     }
   }
-  if (!out.trueFlow.defined() && Uniform(random, 0, 1) < options.swapProbability)
+  // A swap would need the inverse of a flow.
+  if (!out.trueFlow.defined() && !out.teacherFlow.defined() && Uniform(random, 0, 1) < options.swapProbability)
   {
     std::swap(out.fixed, out.moving);
   }
@@ -71,23 +79,24 @@ TrainingSample
 ConcatenateSamples(const std::vector<TrainingSample> & samples)
 {
   TORCH_CHECK(!samples.empty(), "no samples to concatenate");
-  std::vector<torch::Tensor> fixed, moving, flows;
-  bool labelled = true;
-  for (const auto & s : samples)
-  {
-    fixed.push_back(s.fixed);
-    moving.push_back(s.moving);
-    labelled = labelled && s.trueFlow.defined();
-    if (s.trueFlow.defined())
+  // A flow of every sample, or none.
+  const auto concatenated = [&samples](torch::Tensor TrainingSample::*member) {
+    std::vector<torch::Tensor> parts;
+    for (const auto & s : samples)
     {
-      flows.push_back(s.trueFlow);
+      if (!(s.*member).defined())
+      {
+        return torch::Tensor();
+      }
+      parts.push_back(s.*member);
     }
-  }
-  TrainingSample out{ torch::cat(fixed), torch::cat(moving), {} };
-  if (labelled)
-  {
-    out.trueFlow = torch::cat(flows);
-  }
+    return torch::cat(parts);
+  };
+  TrainingSample out;
+  out.fixed = concatenated(&TrainingSample::fixed);
+  out.moving = concatenated(&TrainingSample::moving);
+  out.trueFlow = concatenated(&TrainingSample::trueFlow);
+  out.teacherFlow = concatenated(&TrainingSample::teacherFlow);
   return out;
 }
 

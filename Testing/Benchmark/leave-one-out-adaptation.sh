@@ -1,0 +1,87 @@
+#!/usr/bin/env bash
+# Test-time adaptation measured on data the model never saw:
+#   Testing/Benchmark/leave-one-out-adaptation.sh <output folder> [adaptation steps, 300]
+# trains two models from scratch, one on the simulator alone (held out: the recordings of ../shared/data) and one on
+# the recordings alone (held out: the simulated lung and liver), adapts each with RespiratoryMotionCompensation
+# --adaptationSteps on every data set it never saw, and prints URAFTBenchmark's mean EPE (px) of the network alone
+# and of the default pipeline before and after. Every step is skipped when its output exists, so a stopped run
+# continues where it stopped.
+set -euo pipefail
+root="$(cd "$(dirname "$0")/../.." && pwd)"
+bin="$root/build/bin"
+data="${URAFT_DATA:-$root/../shared/data}"
+out="$(mkdir -p "$1" && cd "$1" && pwd)"
+steps="${2:-300}"
+recordings=("$data"/*.igs.mha)
+
+# Phase 1 and phase 3 of the shipped model's recipe (Docs/Training.md), shortened, one thread each.
+train() { # <name> <URAFTTrain data arguments...>
+  local name="$1" dir="$out/$1"
+  shift
+  mkdir -p "$dir"
+  local common=(--variant small --cropSize 96 --batchSize 4 --cyclicLoss=false --threads 1 --validationPairs 8
+                --validationInterval 250 --checkpointInterval 250)
+  [[ -f "$dir/photometric.pt" ]] || "$bin/URAFTTrain" "$@" "${common[@]}" --outputModel "$dir/photometric.pt" \
+    --steps 2000 --iterations 6 --modelIterations 12 --learningRate 4e-4 --smoothnessWeight 0.05 --seed 1 \
+    --checkpointDirectory "$dir/checkpoints-photometric" --log "$dir/photometric.csv" --resume > "$dir/photometric.log"
+  [[ -f "$dir/$name.pt" ]] || "$bin/URAFTTrain" "$@" "${common[@]}" --initialModel "$dir/photometric.pt" \
+    --outputModel "$dir/$name.pt" --steps 800 --iterations 4 --modelIterations 1 --learningRate 2e-4 \
+    --smoothnessWeight 0.5 --seed 7 --warpFlowWeight 0.5 --warpPairAmplitude 4 --warpPairSpeckle 0.25 \
+    --perturbedStartFraction 0.3 --perturbedStartAmplitude 2 --checkpointDirectory "$dir/checkpoints-warp" \
+    --log "$dir/warp.csv" --resume > "$dir/warp.log"
+}
+sequenceArguments=()
+for r in "${recordings[@]}"; do sequenceArguments+=(--trainingSequences "$r"); done
+train simulator-only --simulatedFraction 1 &
+train recordings-only "${sequenceArguments[@]}" --simulatedFraction 0 &
+wait
+
+# The benchmark's simulated sequences (its default seeds and settings), as files to adapt on.
+for tissue in lung liver; do
+  seed=$([[ $tissue == lung ]] && echo 7001 || echo 7002)
+  [[ -f "$out/$tissue.igs.mha" ]] || "$bin/SimulateRespiratoryUltrasound" --tissue "$tissue" --seed "$seed" \
+    --numberOfFrames 40 --size 256,256 --spacing 0.2 --frameRate 8 --outOfPlane 0.1 \
+    --outputSequence "$out/$tissue.igs.mha" > /dev/null
+done
+
+adapt() { # <model> <sequence> <adapted model>
+  [[ -f "$3" ]] || "$bin/RespiratoryMotionCompensation" --inputSequence "$2" --model "$1" --adaptationSteps "$steps" \
+    --seed 1 --threads 2 --skipResidual --outputModel "$3" --outputTable "${3%.pt}-table.csv" > "${3%.pt}.log"
+}
+benchmark() { # <model> <benchmark data arguments...>: prints "network-alone-EPE pipeline-EPE"
+  local model="$1" folder
+  shift
+  folder="$out/benchmark-$(basename "${model%.pt}")-$(echo "$*" | md5sum | head -c 8)"
+  for mode in network pipeline; do
+    local refinement=()
+    [[ $mode == network ]] && refinement=(--fieldRefinement none --residualPasses 0)
+    [[ -f "$folder-$mode/benchmark.csv" ]] || "$bin/URAFTBenchmark" --outputDirectory "$folder-$mode" --model "$model" \
+      --methods uraftSmall --memoryCurve=false --threads 2 "${refinement[@]}" "$@" > "$folder-$mode.log"
+  done
+  for mode in network pipeline; do
+    awk -F, 'NR > 1 && $1 == "uraftSmall" { printf "%s ", $8; exit }' "$folder-$mode/benchmark.csv"
+  done
+}
+
+printf '| data set | held out by | network alone, before | after | pipeline, before | after | adapting and compensating (s) |\n'
+printf '| --- | --- | ---: | ---: | ---: | ---: | ---: |\n'
+row() { # <data set> <model name> <sequence> <benchmark data arguments...>
+  local name="$1" model="$out/$2/$2.pt" sequence="$3" adapted="$out/$2/$2-$1.pt"
+  shift 3
+  local start=$SECONDS
+  adapt "$model" "$sequence" "$adapted"
+  local seconds=$((SECONDS - start))
+  read -r networkBefore pipelineBefore <<< "$(benchmark "$model" "$@")"
+  read -r networkAfter pipelineAfter <<< "$(benchmark "$adapted" "$@")"
+  printf '| %s | %s | %s | %s | %s | %s | %s |\n' "$name" "$(basename "$model")" "$networkBefore" "$networkAfter" \
+    "$pipelineBefore" "$pipelineAfter" "$seconds"
+}
+for tissue in lung liver; do
+  row "$tissue" recordings-only "$out/$tissue.igs.mha" --datasets "$tissue"
+done
+for r in "${recordings[@]}"; do
+  name="$(basename "${r%.igs.mha}")"
+  mkdir -p "$out/data-$name"
+  ln -sf "$r" "$out/data-$name/"
+  row "$name" simulator-only "$r" --datasets recordings --dataDirectory "$out/data-$name"
+done
