@@ -49,11 +49,9 @@ if(URAFT_NETWORK_ONLY)
   return()
 endif()
 
-# Training data from the simulator, from recorded sequences and from a teacher's fields on them, and test-time
-# adaptation to a sequence (ITK).
+# Training data from the simulator and from recorded sequences, and test-time adaptation to a sequence (ITK).
 add_library(URAFTTrainingData STATIC
   src/uraftTrainingData.cxx
-  src/uraftDistillationPairs.cxx
   src/uraftSequenceAdaptation.cxx)
 target_link_libraries(URAFTTrainingData PUBLIC URAFTTraining URAFTCommon PRIVATE URAFTSimulation URAFTRegistrationLib)
 uraft_target_warnings(URAFTTrainingData)
@@ -63,7 +61,6 @@ if(BUILD_TESTING)
     SOURCES
       test/uraftModelDiagnosticsTest.cxx
       test/uraftTrainingDataTest.cxx
-      test/uraftDistillationPairsTest.cxx
       test/uraftSequenceAdaptationTest.cxx
     LIBRARIES URAFTTrainingData URAFTTraining URAFTNetwork URAFTSimulation URAFTRegistrationLib)
 

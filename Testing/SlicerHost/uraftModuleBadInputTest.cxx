@@ -8,7 +8,6 @@
 #include "uraftSequenceIO.h"
 
 #include <cmath>
-#include <fstream>
 #include <limits>
 #include <random>
 
@@ -394,60 +393,6 @@ TEST(URAFTTrainBadInput, CheckpointFolderIsAFile)
   const ProcessResult result = c.Run(120.0);
   EXPECT_TRUE(FailsCleanly(*module, result, c.folder, 1));
   EXPECT_LT(result.seconds, 30.0);
-}
-
-TEST(URAFTTrainBadInput, DistillationWithoutATeacher)
-{
-  REQUIRE_MODULE("URAFTTrain");
-  Case c(*module);
-  c.commandLine.Set("teacherFraction", "0.5");
-  const ProcessResult result = c.Run();
-  EXPECT_TRUE(FailsCleanly(*module, result, c.folder, 2));
-  EXPECT_NE(result.err.find("--teacherFraction"), std::string::npos) << result.err;
-}
-
-/** Every batch from distillation pairs of four frames of nx x ny pixels, the host's model their teacher. */
-void DistilOnly(Case & c, unsigned nx, unsigned ny)
-{
-  WriteSequence(MakeSequence(4, nx, ny), c.In("frames.igs.mha"));
-  c.commandLine.Set("trainingSequences", c.In("frames.igs.mha").string());
-  c.commandLine.Set("initialModel", HostData::Get().Model().string());
-  c.commandLine.Set("simulatedFraction", "0");
-  c.commandLine.Set("teacherFraction", "1");
-}
-
-TEST(URAFTTrainBadInput, DistillationOfFramesSmallerThanTheCrop)
-{
-  REQUIRE_MODULE("URAFTTrain");
-  Case c(*module);
-  DistilOnly(c, 80, 40);
-  const ProcessResult result = c.Run();
-  EXPECT_TRUE(FailsCleanly(*module, result, c.folder, 1));
-  EXPECT_NE(result.err.find("64 pixels"), std::string::npos) << result.err;
-}
-
-TEST(URAFTTrainBadInput, DistillationOfATinySequenceTrainsOnTheTeachersFields)
-{
-  REQUIRE_MODULE("URAFTTrain");
-  Case c(*module);
-  DistilOnly(c, 80, 72);
-  c.commandLine.Set("teacherPairs", "2");
-  c.commandLine.Set("log", (c.folder.Out() / "log.csv").string());
-  const ProcessResult result = c.Run();
-  ASSERT_TRUE(result.exited && result.exitCode == 0) << result.Describe() << ": " << result.err;
-  // Every batch is a distillation batch: its error against the teacher is logged, finite and positive.
-  std::ifstream log(c.folder.Out() / "log.csv");
-  std::string header, line;
-  std::getline(log, header);
-  ASSERT_EQ(header.substr(header.rfind(',') + 1), "distillation_error");
-  int steps = 0;
-  while (std::getline(log, line))
-  {
-    const double error = std::stod(line.substr(line.rfind(',') + 1));
-    EXPECT_TRUE(std::isfinite(error) && error > 0.0) << line;
-    ++steps;
-  }
-  EXPECT_EQ(steps, 2);
 }
 
 // ---- SimulateRespiratoryUltrasound

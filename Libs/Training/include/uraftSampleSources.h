@@ -27,8 +27,8 @@ struct SequencePairOptions
  *  is left. */
 SampleSource MakeSequencePairSource(std::vector<torch::Tensor> frameStacks, const SequencePairOptions & options);
 
-/** Batches of `batchSize` pairs drawn with replacement from a fixed pool (N, 1, H, W); the pool's true and teacher
- *  flows, if any, go with them. */
+/** Batches of `batchSize` pairs drawn with replacement from a fixed pool (N, 1, H, W); the pool's true flows, if
+ *  any, go with them. */
 SampleSource MakePoolSource(TrainingSample pool, int batchSize);
 
 /** Each batch comes from one source, chosen with the given weights. */

@@ -45,9 +45,6 @@ struct TrainingOptions
   /** Multiplicative noise of each image of a warp pair, standing in for the speckle decorrelation of real motion
    *  (the batches' own speckle augmentation is much weaker). */
   double warpPairSpeckle = 0.25;
-  /** SMURF's self-supervision: RAFT's L1 sequence loss, of this weight (0 disables it), against the teacherFlow of
-   *  the batches that carry one, beside their unsupervised loss. */
-  double distillationWeight = 0.0;
   UnsupervisedLossOptions loss;
   AugmentationOptions augmentation;
   /** Terms kept for the runs that used them, not part of the current recipe (Docs/Training.md). */
@@ -81,7 +78,6 @@ struct TrainingProgress
   double smoothness = 0.0;
   double featureMatching = 0.0; ///< FeatureMatchingLoss on the warp pairs (0 when they are not used)
   double warpFlowError = 0.0;   ///< L1 sequence loss of the flow on the warp pairs, pixels (0 when not used)
-  double distillationError = 0.0; ///< L1 sequence loss against the teacher's flow, pixels (0 on other batches)
   double learningRate = 0.0;
   double validationEPE = -1.0; ///< pixels; negative when not validated at this step
   double seconds = 0.0;        ///< since the start of this run

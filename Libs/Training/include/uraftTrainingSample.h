@@ -15,9 +15,6 @@ struct TrainingSample
   torch::Tensor fixed;    ///< (N, 1, H, W), raw intensities; H and W multiples of 8
   torch::Tensor moving;   ///< (N, 1, H, W)
   torch::Tensor trueFlow; ///< (N, 2, H, W) pixels, fixed(x) ~ moving(x + u(x)); undefined for unlabelled data
-  /** (N, 2, H, W) pixels: another registration's field for an unlabelled pair, which the trainer distils
-   *  (TrainingOptions::distillationWeight); undefined otherwise. Never a simulator's ground truth. */
-  torch::Tensor teacherFlow{};
 };
 
 /** Uniform in [low, high) from the generator's bits: the same on every standard library, whose

@@ -46,7 +46,6 @@ struct LossValue
   double smoothness = 0.0; ///< final-iteration smoothness
   double featureMatching = 0.0; ///< the trainer's warp-pair terms (see TrainingOptions), 0 when unused:
   double warpFlowError = 0.0;   ///< FeatureMatchingLoss and the L1 flow error in pixels
-  double distillationError = 0.0; ///< the trainer's L1 error against a teacher's flow, pixels; 0 when unused
 };
 
 /** Loss of one direction over the GRU iterations: sum_i w_i [1 - MSSSIM(fixed, STN(u_i, moving))

@@ -94,10 +94,6 @@ MakePoolSource(TrainingSample pool, int batchSize)
     {
       batch.trueFlow = shared->trueFlow.index_select(0, index).to(torch::kFloat);
     }
-    if (shared->teacherFlow.defined())
-    {
-      batch.teacherFlow = shared->teacherFlow.index_select(0, index).to(torch::kFloat);
-    }
     return batch;
   };
 }

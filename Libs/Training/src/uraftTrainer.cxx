@@ -22,7 +22,7 @@ Normalize(const torch::Tensor & images, const Model & model)
   return NormalizeIntensity(images, model.metadata.normalization);
 }
 
-const char * const LogHeader = "step,loss,similarity,smoothness,learning_rate,validation_epe,seconds,feature_matching,warp_flow_error,distillation_error";
+const char * const LogHeader = "step,loss,similarity,smoothness,learning_rate,validation_epe,seconds,feature_matching,warp_flow_error";
 
 /** Drops the log lines of steps after `lastStep`: a run stopped after its last checkpoint repeats them. */
 void
@@ -235,12 +235,6 @@ Trainer::Step(const TrainingSample & raw)
   auto forward =
     m_Model.network(fixed, moving, m_Options.iterations, PerturbedStart(m_Options.perturbedStartFraction, fixed));
   auto value = DirectionalLoss(forward.flows, fixed, moving, m_Options.loss);
-  if (m_Options.distillationWeight > 0.0 && sample.teacherFlow.defined())
-  {
-    const auto error = SequenceFlowError(forward.flows, sample.teacherFlow.to(m_Options.device), m_Options.loss.gamma);
-    value.distillationError = error.item<double>();
-    value.total = value.total + m_Options.distillationWeight * error;
-  }
   if (m_Options.loss.cyclic)
   {
     // U-RAFT's cycle: I_f' = STN(u_fm, I_m) must map back onto I_m through the flow estimated for (I_m, I_f').
@@ -402,7 +396,6 @@ Trainer::Run(const std::function<void(const TrainingProgress &)> & onStep)
     progress.smoothness = value.smoothness;
     progress.featureMatching = value.featureMatching;
     progress.warpFlowError = value.warpFlowError;
-    progress.distillationError = value.distillationError;
     progress.learningRate = learningRate;
     const bool last = m_Step == m_Options.steps;
     if (IsLeader() && m_Options.validationInterval > 0 && (m_Step % m_Options.validationInterval == 0 || last))
@@ -418,8 +411,7 @@ Trainer::Run(const std::function<void(const TrainingProgress &)> & onStep)
       {
         m_Log << progress.validationEPE;
       }
-      m_Log << ',' << progress.seconds << ',' << progress.featureMatching << ',' << progress.warpFlowError << ','
-            << progress.distillationError << '\n';
+      m_Log << ',' << progress.seconds << ',' << progress.featureMatching << ',' << progress.warpFlowError << '\n';
       m_Log.flush();
     }
     if (IsLeader() && !m_Options.checkpointDirectory.empty() && m_Options.checkpointInterval > 0 &&

@@ -53,20 +53,12 @@ Augment(const TrainingSample & sample, std::mt19937_64 & random, const Augmentat
   {
     out.fixed = out.fixed.flip({ 3 });
     out.moving = out.moving.flip({ 3 });
-    const auto mirrored = [](const torch::Tensor & flow) {
-      return flow.flip({ 3 }) * torch::tensor({ -1.0f, 1.0f }).view({ 1, 2, 1, 1 });
-    };
     if (out.trueFlow.defined())
     {
-      out.trueFlow = mirrored(out.trueFlow);
-    }
-    if (out.teacherFlow.defined())
-    {
-      out.teacherFlow = mirrored(out.teacherFlow);
+      out.trueFlow = out.trueFlow.flip({ 3 }) * torch::tensor({ -1.0f, 1.0f }).view({ 1, 2, 1, 1 });
     }
   }
-  // A swap would need the inverse of a flow.
-  if (!out.trueFlow.defined() && !out.teacherFlow.defined() && Uniform(random, 0, 1) < options.swapProbability)
+  if (!out.trueFlow.defined() && Uniform(random, 0, 1) < options.swapProbability)
   {
     std::swap(out.fixed, out.moving);
   }
@@ -79,24 +71,23 @@ TrainingSample
 ConcatenateSamples(const std::vector<TrainingSample> & samples)
 {
   TORCH_CHECK(!samples.empty(), "no samples to concatenate");
-  // A flow of every sample, or none.
-  const auto concatenated = [&samples](torch::Tensor TrainingSample::*member) {
-    std::vector<torch::Tensor> parts;
-    for (const auto & s : samples)
+  std::vector<torch::Tensor> fixed, moving, flows;
+  bool labelled = true;
+  for (const auto & s : samples)
+  {
+    fixed.push_back(s.fixed);
+    moving.push_back(s.moving);
+    labelled = labelled && s.trueFlow.defined();
+    if (s.trueFlow.defined())
     {
-      if (!(s.*member).defined())
-      {
-        return torch::Tensor();
-      }
-      parts.push_back(s.*member);
+      flows.push_back(s.trueFlow);
     }
-    return torch::cat(parts);
-  };
-  TrainingSample out;
-  out.fixed = concatenated(&TrainingSample::fixed);
-  out.moving = concatenated(&TrainingSample::moving);
-  out.trueFlow = concatenated(&TrainingSample::trueFlow);
-  out.teacherFlow = concatenated(&TrainingSample::teacherFlow);
+  }
+  TrainingSample out{ torch::cat(fixed), torch::cat(moving), {} };
+  if (labelled)
+  {
+    out.trueFlow = torch::cat(flows);
+  }
   return out;
 }
 

@@ -22,21 +22,16 @@ ShortRunOptions()
   return options;
 }
 
-/** Runs a fresh small network on one fixed sample (a shifted texture, its true flow moved to its teacher's when
- *  `asTeacherFlow`) and returns `value` of every step's progress. */
+/** Runs a fresh small network on one fixed sample and returns `value` of every step's progress. */
 std::vector<double>
-RunOnOneSample(const TrainingOptions & options, double TrainingProgress::*value, bool asTeacherFlow = false)
+RunOnOneSample(const TrainingOptions & options, double TrainingProgress::*value)
 {
   at::set_num_threads(2);
   torch::manual_seed(4);
   Model model;
   model.network = RAFT(RAFTConfiguration::For(RAFTVariant::Small));
   std::mt19937_64 fixedRandom(9);
-  auto sample = ShiftedTexture(fixedRandom);
-  if (asTeacherFlow)
-  {
-    std::swap(sample.teacherFlow, sample.trueFlow);
-  }
+  const auto sample = ShiftedTexture(fixedRandom);
   Trainer trainer(model, options, [&](std::mt19937_64 &) { return sample; }, { sample });
   std::vector<double> values;
   trainer.Run([&](const TrainingProgress & progress) { values.push_back(progress.*value); });
@@ -116,13 +111,6 @@ TEST(Trainer, WarpFlowTermTeachesTheFlowOfWarpPairsAtEveryScaleAndFromWarmStarts
   options.warpPairWarmStartFraction = 0.5;
   options.perturbedStartAmplitude = 2.0;
   ExpectFallsByAFifth(RunOnOneSample(options, &TrainingProgress::warpFlowError), 8);
-}
-
-TEST(Trainer, DistillationTeachesTheTeachersFlow)
-{
-  TrainingOptions options = ShortRunOptions();
-  options.distillationWeight = 1.0;
-  ExpectFallsByAFifth(RunOnOneSample(options, &TrainingProgress::distillationError, true), 8);
 }
 
 TEST(Trainer, ResumesFromItsCheckpoint)

@@ -63,18 +63,6 @@ void CheckArguments(const cli::Arguments & a)
   {
     throw cli::UsageError("--dataset replaces --trainingSequences: give one of them");
   }
-  if (a.GetDouble("teacherFraction") > 0.0 && (!a.HasValue("initialModel") || !a.HasValue("trainingSequences")))
-  {
-    throw cli::UsageError("--teacherFraction needs --initialModel (the teacher) and --trainingSequences (its pairs)");
-  }
-  if (a.GetDouble("teacherFraction") > 0.0 && a.GetDouble("simulatedFraction") + a.GetDouble("teacherFraction") > 1.0)
-  {
-    throw cli::UsageError("--simulatedFraction and --teacherFraction together exceed 1");
-  }
-  if (a.GetDouble("teacherFraction") > 0.0 && a.HasValue("exportDataset"))
-  {
-    throw cli::UsageError("--exportDataset writes no distillation pairs: leave out --teacherFraction");
-  }
   if (a.HasValue("exportDataset") == a.HasValue("outputModel"))
   {
     throw cli::UsageError("give --outputModel to train, or --exportDataset to write the training pairs");
@@ -199,7 +187,6 @@ TrainingOptions Options(const cli::Arguments & a)
   options.warpPairMinimumAmplitude = a.GetDouble("warpPairMinimumAmplitude");
   options.warpPairWarmStartFraction = a.GetDouble("warpPairWarmStartFraction");
   options.warpPairSpeckle = a.GetDouble("warpPairSpeckle");
-  options.distillationWeight = a.GetDouble("distillationWeight");
   options.validationInterval = a.GetInt("validationInterval");
   options.checkpointInterval = a.GetInt("checkpointInterval");
   options.checkpointDirectory = a.HasValue("checkpointDirectory") ? a.GetString("checkpointDirectory") : "";

@@ -42,22 +42,6 @@
       <default>0.5</default>
       <constraints><minimum>0</minimum><maximum>1</maximum></constraints>
     </double>
-    <double>
-      <name>teacherFraction</name>
-      <label>Distilled share</label>
-      <longflag>teacherFraction</longflag>
-      <description><![CDATA[Share of batches drawn from distillation pairs: recorded frames registered whole by the initial model's default pipeline (network and DIS refinement), whose fields the network learns on crops (SMURF); taken from the recorded pairs' share]]></description>
-      <default>0</default>
-      <constraints><minimum>0</minimum><maximum>1</maximum></constraints>
-    </double>
-    <integer>
-      <name>teacherPairs</name>
-      <label>Distillation pairs</label>
-      <longflag>teacherPairs</longflag>
-      <description><![CDATA[Distillation pairs registered before training (about 260 kB each at 128 px)]]></description>
-      <default>512</default>
-      <constraints><minimum>1</minimum><maximum>100000</maximum></constraints>
-    </integer>
     <integer>
       <name>cropSize</name>
       <label>Crop size</label>
@@ -223,14 +207,6 @@
       <longflag>warpFlowWeight</longflag>
       <description><![CDATA[Weight of RAFT's L1 sequence loss between the flow estimated on a warp pair and the warp that made it. 0 disables it]]></description>
       <default>0</default>
-      <constraints><minimum>0</minimum><maximum>100</maximum></constraints>
-    </double>
-    <double>
-      <name>distillationWeight</name>
-      <label>Distillation weight</label>
-      <longflag>distillationWeight</longflag>
-      <description><![CDATA[Weight of RAFT's L1 sequence loss against the teacher's field on distillation pairs (--teacherFraction)]]></description>
-      <default>1</default>
       <constraints><minimum>0</minimum><maximum>100</maximum></constraints>
     </double>
     <double>

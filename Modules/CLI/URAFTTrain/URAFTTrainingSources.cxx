@@ -3,9 +3,7 @@
 #include "URAFTTrainingPlot.h"
 #include "URAFTTrainingSources.h"
 
-#include "uraftDistillationPairs.h"
 #include "uraftProgressReporter.h"
-#include "uraftRegistrationMethods.h"
 #include "uraftSequenceIO.h"
 #include "uraftTensorImageBridge.h"
 #include "uraftTrainingData.h"
@@ -40,37 +38,11 @@ SimulatedPairs(const cli::Arguments & a)
   return simulated;
 }
 
-/** --teacherPairs pairs of the recordings registered by the initial model's default pipeline. */
-TrainingSample
-DistillationPairs(const cli::Arguments & a, const std::vector<ImageSequence> & sequences)
-{
-  RegistrationMethodSettings settings;
-  settings.uraft.modelFileName = a.GetString("initialModel");
-  settings.uraft.threads = a.GetInt("threads");
-  const auto teacher = CreateRegistrationMethod("uraft", settings);
-  DistillationPairOptions options;
-  options.size = a.GetInt("cropSize");
-  options.count = a.GetInt("teacherPairs");
-  options.maximumFrameGap = a.GetInt("maximumFrameGap");
-  options.seed = static_cast<std::uint64_t>(a.GetInt("seed"));
-  cli::ProgressBar bar("registering distillation pairs", options.count, std::cerr);
-  auto pairs = MakeDistillationPairs(
-    sequences, [&](const ImageType * fixed, const ImageType * moving) { return teacher->Register(fixed, moving, nullptr); },
-    options, [&](int done) { bar.Update(done, ""); });
-  bar.Finish();
-  return pairs;
-}
-
 std::string
 Describe(const cli::Arguments & a)
 {
   std::ostringstream text;
   text << "simulated pairs (share " << SimulatedShare(a) << ", lung+liver, random smooth deformations)";
-  if (const double teacher = a.GetDouble("teacherFraction"); teacher > 0.0)
-  {
-    text << "; distillation pairs (share " << teacher << ", " << a.GetInt("teacherPairs") << " pairs registered by "
-         << std::filesystem::path(a.GetString("initialModel")).filename().string() << " with DIS)";
-  }
   for (const auto & sequence : SequencePaths(a))
   {
     text << "; " << std::filesystem::path(sequence).filename().string();
@@ -116,14 +88,9 @@ RecordedAndSimulatedInputs(const cli::Arguments & a, const std::function<void()>
   {
     sources.emplace_back(MakeSimulatedPairSource(SimulatedPairs(a)), simulatedShare);
   }
-  const double teacherShare = sequences.empty() ? 0.0 : a.GetDouble("teacherFraction");
-  if (teacherShare > 0.0)
+  if (!sequences.empty() && simulatedShare < 1.0)
   {
-    sources.emplace_back(MakePoolSource(DistillationPairs(a, sequences), a.GetInt("batchSize")), teacherShare);
-  }
-  if (!sequences.empty() && simulatedShare + teacherShare < 1.0)
-  {
-    sources.emplace_back(MakeSequencePairSource(sequences, RecordedPairs(a)), 1.0 - simulatedShare - teacherShare);
+    sources.emplace_back(MakeSequencePairSource(sequences, RecordedPairs(a)), 1.0 - simulatedShare);
   }
   TrainingInputs inputs;
   inputs.pairs = MixSources(std::move(sources));
