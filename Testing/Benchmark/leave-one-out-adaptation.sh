@@ -68,9 +68,8 @@ printf '| --- | --- | ---: | ---: | ---: | ---: | ---: |\n'
 row() { # <data set> <model name> <sequence> <benchmark data arguments...>
   local name="$1" model="$out/$2/$2.pt" sequence="$3" adapted="$out/$2/$2-$1.pt"
   shift 3
-  local start=$SECONDS
-  adapt "$model" "$sequence" "$adapted"
-  local seconds=$((SECONDS - start))
+  local seconds="—" start=$SECONDS # a resumed run's earlier adaptations have no time here
+  [[ -f "$adapted" ]] || { adapt "$model" "$sequence" "$adapted"; seconds=$((SECONDS - start)); }
   read -r networkBefore pipelineBefore <<< "$(benchmark "$model" "$@")"
   read -r networkAfter pipelineAfter <<< "$(benchmark "$adapted" "$@")"
   printf '| %s | %s | %s | %s | %s | %s | %s |\n' "$name" "$(basename "$model")" "$networkBefore" "$networkAfter" \

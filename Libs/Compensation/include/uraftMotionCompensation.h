@@ -167,6 +167,10 @@ struct CompensatedFrame
 /** Receives every frame's results, in any order, one call at a time. */
 using CompensatedFrameSink = std::function<void(const CompensatedFrame &)>;
 
+/** Throws std::invalid_argument when `point` (mm, physical) lies outside `image`, where nothing on its grid can be
+ *  interpolated: the check of a tracked point. */
+void CheckPointInside(const ImageType * image, const itk::Point<double, 2> & point);
+
 /** Throws std::invalid_argument for what CompensateRespiratoryMotion cannot use: fewer than two frames, a reference
  *  frame out of range, time stamps that are not one per frame or give no positive frame rate (unless
  *  parameters.frameRate is set), a tracked point outside the reference frame. Reads the reference frame and

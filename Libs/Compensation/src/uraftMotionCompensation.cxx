@@ -270,6 +270,14 @@ itk::Point<double, 2> GridCentre(const itk::ImageBase<2> * grid)
 namespace
 {
 
+/** The error for a point outside an image's grid. */
+std::invalid_argument PointOutside(const itk::Point<double, 2> & point)
+{
+  std::ostringstream message;
+  message << "the point (" << point[0] << ", " << point[1] << ") mm lies outside the image";
+  return std::invalid_argument(message.str());
+}
+
 /** ||u(p)|| at a physical point (linear interpolation); throws std::invalid_argument outside the field's grid. */
 double PointDisplacement(const DisplacementFieldType * field, const itk::Point<double, 2> & point)
 {
@@ -277,9 +285,7 @@ double PointDisplacement(const DisplacementFieldType * field, const itk::Point<d
   interpolator->SetInputImage(field);
   if (!interpolator->IsInsideBuffer(point))
   {
-    std::ostringstream message;
-    message << "the point (" << point[0] << ", " << point[1] << ") mm lies outside the image";
-    throw std::invalid_argument(message.str());
+    throw PointOutside(point);
   }
   return interpolator->Evaluate(point).GetNorm();
 }
@@ -359,7 +365,23 @@ private:
   std::size_t m_StepsDone = 0;
 };
 
+/** Frames per second of the analysis: the parameters' if set, else the time stamps'. */
+double AnalysisFrameRate(const FrameSource & source, const CompensationParameters & parameters)
+{
+  return parameters.frameRate > 0.0 ? parameters.frameRate : FrameRate(source.Timestamps());
+}
+
 } // namespace
+
+void CheckPointInside(const ImageType * image, const itk::Point<double, 2> & point)
+{
+  auto interpolator = itk::LinearInterpolateImageFunction<ImageType, double>::New();
+  interpolator->SetInputImage(image);
+  if (!interpolator->IsInsideBuffer(point))
+  {
+    throw PointOutside(point);
+  }
+}
 
 void CheckCompensationInput(const FrameSource & source, const CompensationParameters & parameters)
 {
@@ -373,22 +395,14 @@ void CheckCompensationInput(const FrameSource & source, const CompensationParame
   {
     throw std::invalid_argument("the sequence needs one time stamp per frame");
   }
-  const double frameRate = parameters.frameRate > 0.0 ? parameters.frameRate : FrameRate(source.Timestamps());
+  const double frameRate = AnalysisFrameRate(source, parameters);
   if (!(frameRate > 0.0) || !std::isfinite(frameRate))
   {
     throw std::invalid_argument("the frame rate must be positive (check the time stamps or give a frame rate)");
   }
   if (parameters.trackPoint)
   {
-    auto interpolator = itk::LinearInterpolateImageFunction<ImageType, double>::New();
-    interpolator->SetInputImage(source.Frame(parameters.referenceFrame));
-    if (!interpolator->IsInsideBuffer(*parameters.trackPoint))
-    {
-      std::ostringstream message;
-      message << "the point (" << (*parameters.trackPoint)[0] << ", " << (*parameters.trackPoint)[1]
-              << ") mm lies outside the image";
-      throw std::invalid_argument(message.str());
-    }
+    CheckPointInside(source.Frame(parameters.referenceFrame), *parameters.trackPoint);
   }
 }
 
@@ -403,7 +417,7 @@ CompensationMeasures InitialMeasures(const FrameSource & source, const Compensat
   const std::size_t n = source.NumberOfFrames();
   CompensationMeasures measures;
   measures.timestamps = source.Timestamps();
-  measures.frameRate = parameters.frameRate > 0.0 ? parameters.frameRate : FrameRate(measures.timestamps);
+  measures.frameRate = AnalysisFrameRate(source, parameters);
   measures.trackPoint =
     parameters.trackPoint ? *parameters.trackPoint : GridCentre(source.Frame(parameters.referenceFrame));
   measures.meanDisplacementBefore.assign(n, 0.0);

@@ -12,7 +12,6 @@
 #include "uraftSequenceIO.h"
 #include "uraftSlidingRespiration.h"
 
-#include "itkLinearInterpolateImageFunction.h"
 #include "itkMultiThreaderBase.h"
 #include "itkVectorLinearInterpolateImageFunction.h"
 
@@ -148,7 +147,7 @@ public:
       }
       m_Reference = frame.image;
       m_TrackPoint = m_Settings.trackPoint ? *m_Settings.trackPoint : GridCentre(m_Reference);
-      CheckTrackPoint();
+      CheckPointInside(m_Reference, m_TrackPoint);
     }
     else if (frame.image->GetLargestPossibleRegion() != m_Reference->GetLargestPossibleRegion())
     {
@@ -212,16 +211,6 @@ private:
     field->Allocate();
     field->FillBuffer(VectorType(0.0f));
     return field;
-  }
-
-  void CheckTrackPoint() const
-  {
-    auto interpolator = itk::LinearInterpolateImageFunction<ImageType, double>::New();
-    interpolator->SetInputImage(m_Reference);
-    if (!interpolator->IsInsideBuffer(m_TrackPoint))
-    {
-      throw std::runtime_error("--trackPoint lies outside the reference frame");
-    }
   }
 
   const LiveSettings & m_Settings;
