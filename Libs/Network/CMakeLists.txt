@@ -13,10 +13,11 @@ add_library(URAFTNetwork STATIC
   src/uraftModelFile.cxx
   src/uraftInferencePrecision.cxx
   src/uraftFlowEstimator.cxx
-  src/uraftNetworkGrid.cxx)
+  src/uraftNetworkGrid.cxx
+  src/uraftConfidenceNetwork.cxx)
 target_include_directories(URAFTNetwork PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
 target_include_directories(URAFTNetwork SYSTEM PUBLIC ${TORCH_INCLUDE_DIRS})
-target_link_libraries(URAFTNetwork PUBLIC ${TORCH_LIBRARIES})
+target_link_libraries(URAFTNetwork PUBLIC ${TORCH_LIBRARIES} PRIVATE URAFTAtomicOutput)
 uraft_target_warnings(URAFTNetwork)
 
 if(BUILD_TESTING)
@@ -29,5 +30,6 @@ if(BUILD_TESTING)
       test/uraftImagePreprocessingTest.cxx
       test/uraftNetworkGridTest.cxx
       test/uraftOnDemandCorrelationTest.cxx
+      test/uraftConfidenceNetworkTest.cxx
     LIBRARIES URAFTNetwork)
 endif()

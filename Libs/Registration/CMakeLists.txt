@@ -8,6 +8,7 @@ add_library(URAFTRegistrationLib STATIC
   src/uraftDenseInverseSearchRefinement.cxx
   src/uraftElastixRegistrationMethod.cxx
   src/uraftFieldRefinement.cxx
+  src/uraftConfidenceEstimator.cxx
   src/uraftForwardBackwardConfidence.cxx
   src/uraftOpenCVRegistrationMethods.cxx
   src/uraftRefinementImages.cxx

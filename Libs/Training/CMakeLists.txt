@@ -10,7 +10,8 @@ add_library(URAFTTraining STATIC
   src/uraftTrainingDataset.cxx
   src/uraftDistributedTraining.cxx
   src/uraftTrainer.cxx
-  src/uraftModelDiagnostics.cxx)
+  src/uraftModelDiagnostics.cxx
+  src/uraftConfidenceTraining.cxx)
 target_include_directories(URAFTTraining PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
 target_link_libraries(URAFTTraining PUBLIC URAFTNetwork URAFTAtomicOutput)
 uraft_target_warnings(URAFTTraining)
@@ -39,6 +40,7 @@ if(BUILD_TESTING)
       test/uraftUnsupervisedLossTest.cxx
       test/uraftCensusLossTest.cxx
       test/uraftFeatureMatchingLossTest.cxx
+      test/uraftConfidenceTrainingTest.cxx
       test/uraftTrainerTest.cxx
       test/uraftTrainingDatasetTest.cxx
       test/uraftDistributedTrainingTest.cxx
@@ -52,7 +54,8 @@ endif()
 # Training data from the simulator and from recorded sequences, and test-time adaptation to a sequence (ITK).
 add_library(URAFTTrainingData STATIC
   src/uraftTrainingData.cxx
-  src/uraftSequenceAdaptation.cxx)
+  src/uraftSequenceAdaptation.cxx
+  src/uraftConfidenceRegistrations.cxx)
 target_link_libraries(URAFTTrainingData PUBLIC URAFTTraining URAFTCommon PRIVATE URAFTSimulation URAFTRegistrationLib)
 uraft_target_warnings(URAFTTrainingData)
 
@@ -62,6 +65,7 @@ if(BUILD_TESTING)
       test/uraftModelDiagnosticsTest.cxx
       test/uraftTrainingDataTest.cxx
       test/uraftSequenceAdaptationTest.cxx
+      test/uraftConfidenceModelQualityTest.cxx
     LIBRARIES URAFTTrainingData URAFTTraining URAFTNetwork URAFTSimulation URAFTRegistrationLib)
 
   # Acceptance targets of the shipped model's features and refinement; see Docs/Training.md.

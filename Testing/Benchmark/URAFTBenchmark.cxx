@@ -9,7 +9,7 @@
 
 #include "uraftCommandLine.h"
 #include "uraftConfidenceCalibration.h"
-#include "uraftForwardBackwardConfidence.h"
+#include "uraftConfidenceEstimator.h"
 #include "uraftFlowEstimator.h"
 #include "uraftModelFile.h"
 #include "uraftRegistrationMetrics.h"
@@ -27,6 +27,7 @@
 #include <functional>
 #include <iostream>
 #include <iterator>
+#include <optional>
 #include <sstream>
 #include <thread>
 
@@ -175,7 +176,7 @@ SetMethodThreads(int threads)
 
 Result
 Evaluate(const std::string & key, const MethodSettings & settings, const Dataset & dataset, bool warmStart,
-         bool confidence)
+         const std::optional<ConfidenceEstimator> & confidence)
 {
   SetMethodThreads(settings.registration.uraft.threads);
   auto method = CreateMethod(key, settings);
@@ -208,7 +209,8 @@ Evaluate(const std::string & key, const MethodSettings & settings, const Dataset
     if (confidence)
     {
       // Every 16th pixel keeps the ranking of a 40-pair data set to about 10^5 samples.
-      calibration.Add(RegistrationConfidence(*method, pair.fixed, pair.moving, field), field, pair.truth, region, 16);
+      calibration.Add(RegistrationConfidence(*method, pair.fixed, pair.moving, field, *confidence), field, pair.truth,
+                      region, 16);
     }
     if (dataset.sequence)
     {
@@ -317,7 +319,13 @@ RunBenchmark(cli::Arguments & a)
   itk::MultiThreaderBase::SetGlobalDefaultNumberOfThreads(threads);
   const bool isolate = a.GetBool("isolate");
   const bool warmStart = a.GetBool("warmStart");
-  const bool confidence = a.GetBool("confidence");
+  std::optional<ConfidenceEstimator> confidence;
+  if (a.GetBool("confidence"))
+  {
+    confidence = a.GetBool("forwardBackwardConfidence")
+      ? ConfidenceEstimator()
+      : ConfidenceEstimator::Learned(a.HasValue("confidenceModel") ? a.GetString("confidenceModel") : "");
+  }
 
   MethodSettings settings;
   settings.registration.uraft = cli::ReadURAFTSettings(a); // the device is checked where the networks load, in the forked runs

@@ -89,8 +89,22 @@
     <boolean>
       <name>confidence</name>
       <label>Confidence calibration</label>
-      <description><![CDATA[Also compute every field's forward-backward confidence (untimed) and how well it ranks the true errors.]]></description>
+      <description><![CDATA[Also compute every field's confidence (untimed) and how well it ranks the true errors.]]></description>
       <longflag>confidence</longflag>
+      <default>false</default>
+    </boolean>
+    <file fileExtensions=".pt">
+      <name>confidenceModel</name>
+      <label>Confidence model</label>
+      <description><![CDATA[With --confidence: the confidence model that estimates it (URAFTTrainConfidence); default: the shipped one.]]></description>
+      <longflag>confidenceModel</longflag>
+      <channel>input</channel>
+    </file>
+    <boolean>
+      <name>forwardBackwardConfidence</name>
+      <label>Forward-backward confidence</label>
+      <description><![CDATA[With --confidence: the forward-backward agreement times texture in place of the learned confidence.]]></description>
+      <longflag>forwardBackwardConfidence</longflag>
       <default>false</default>
     </boolean>
     <string-enumeration>

@@ -365,7 +365,7 @@ MarkdownReport(const std::vector<Result> & results, const std::vector<MemoryPoin
 
   if (std::any_of(results.begin(), results.end(), [](const Result & r) { return std::isfinite(r.confidenceRankCorrelation); }))
   {
-    md << "## Confidence calibration (forward-backward consistency)\n\n"
+    md << "## Confidence calibration\n\n"
        << "Spearman's rho of (1 - confidence) and the true end-point error per pixel, and the mean error of the more "
           "confident half of the pixels over that of the rest.\n\n";
     md << "| Method | Data set | rho | confident / rest error |\n|---|---|---:|---:|\n";

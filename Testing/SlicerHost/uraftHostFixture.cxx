@@ -59,6 +59,8 @@ const std::map<std::string, std::map<std::string, std::string>> & ModuleSettings
         // The module trains or exports; a data set of its own would replace the sequence it is given.
         { "exportDataset", "" },
         { "dataset", "" } } },
+    { "URAFTTrainConfidence",
+      { { "pairs", "2" }, { "validationPairs", "1" }, { "cropSize", "64" }, { "steps", "2" }, { "batchSize", "1" } } },
     // An empty value leaves the parameter out: the adapted network's file needs the network.
     { "RespiratoryMotionCompensation", { { "registrationMethod", "demons" }, { "iterations", "5" }, { "outputModel", "" } } },
     // One short simulated dataset: the defaults are a full benchmark run (minutes in a release build, more than

@@ -9,6 +9,7 @@
 #include "uraftRespiratorySpectrum.h"
 
 #include <cstddef>
+#include <filesystem>
 #include <functional>
 #include <memory>
 #include <optional>
@@ -45,6 +46,8 @@ struct CompensationParameters
   /** The per-pixel confidence of every frame's field (RegistrationConfidence: a registration of the swapped pair,
    *  which doubles the registration's work). */
   bool computeConfidence = false;
+  /** The confidence model that estimates it (ConfidenceEstimator::Learned); empty: the shipped one. */
+  std::filesystem::path confidenceModel;
   /** Compute CompensationMeasures::dominantFrequencyMap (FrequencyMapAccumulator: running transforms of every
    *  pixel, up to 256 MB); the rate and the sequence's spectrum are computed either way. */
   bool computeFrequencyMap = true;

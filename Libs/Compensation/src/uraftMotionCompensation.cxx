@@ -1,7 +1,7 @@
 #include "uraftMotionCompensation.h"
 
+#include "uraftConfidenceEstimator.h"
 #include "uraftFlowEstimator.h"
-#include "uraftForwardBackwardConfidence.h"
 #include "uraftFrameRate.h"
 #include "uraftFrequencyMapAccumulator.h"
 #include "uraftImageIO.h"
@@ -448,7 +448,8 @@ struct FrameWork
 /** Warps frame `index` with its field, and measures it, its confidence and its residual as asked. */
 FrameWork CompensateFrame(std::size_t index, const ImageType * reference, const ImageType * original,
                           DisplacementFieldType::Pointer field, RegistrationMethod & method,
-                          const CompensationParameters & parameters, const itk::Point<double, 2> & trackPoint)
+                          const CompensationParameters & parameters, const ConfidenceEstimator & confidence,
+                          const itk::Point<double, 2> & trackPoint)
 {
   FrameWork work;
   CompensatedFrame & frame = work.frame;
@@ -471,7 +472,7 @@ FrameWork CompensateFrame(std::size_t index, const ImageType * reference, const 
     }
     else
     {
-      frame.confidence = RegistrationConfidence(method, reference, original, field);
+      frame.confidence = RegistrationConfidence(method, reference, original, field, confidence);
     }
     work.meanConfidence = MeanValue(frame.confidence, parameters.region);
   }
@@ -588,6 +589,8 @@ CompensationMeasures CompensateRespiratoryMotion(const FrameSource & source, con
 
   // Load: one method (one network) for the registration and the residual registration.
   const auto method = CreateRegistrationMethod(parameters.method, parameters.registration);
+  const ConfidenceEstimator confidence =
+    parameters.computeConfidence ? ConfidenceEstimator::Learned(parameters.confidenceModel) : ConfidenceEstimator();
   CompensationGatherer gatherer(source, parameters, measures, reference);
   CompensationProgressReport progress(callback, source.NumberOfFrames() - 1, parameters.computeResidual);
   progress.Frames(CompensationProgress::Stage::Registration, 0);
@@ -603,14 +606,14 @@ CompensationMeasures CompensateRespiratoryMotion(const FrameSource & source, con
   {
     const std::lock_guard<std::mutex> guard(lock);
     finish(CompensateFrame(parameters.referenceFrame, reference, reference, ZeroField(reference), *method, parameters,
-                           measures.trackPoint));
+                           confidence, measures.trackPoint));
   }
   std::size_t registered = 0;
   RegisterInRuns(source, *method, parameters,
                  [&](std::size_t index, const ImageType * frame, const DisplacementFieldType::Pointer & field,
                      RegistrationMethod & runMethod) {
                    const FrameWork work =
-                     CompensateFrame(index, reference, frame, field, runMethod, parameters, measures.trackPoint);
+                     CompensateFrame(index, reference, frame, field, runMethod, parameters, confidence, measures.trackPoint);
                    const std::lock_guard<std::mutex> guard(lock);
                    finish(work);
                    ++registered;

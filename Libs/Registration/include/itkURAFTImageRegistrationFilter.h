@@ -5,11 +5,12 @@
 #include "itkVector.h"
 
 #include "uraftFieldRefiner.h"
-#include "uraftForwardBackwardConfidence.h"
+#include "uraftConfidenceEstimator.h"
 #include "uraftFlowEstimator.h"
 #include "uraftURAFTSettings.h"
 
 #include <memory>
+#include <optional>
 #include <string>
 
 namespace itk
@@ -34,9 +35,9 @@ namespace itk
  * model and the fixed image's encoding. Progress events are invoked before and after the network runs.
  *
  * With ComputeConfidenceOn, a second output (GetConfidenceOutput) gives a per-pixel confidence in [0, 1] of the
- * field on the fixed grid: its agreement with a registration of the swapped pair (uraft::ForwardBackwardConfidence)
- * times the texture the fixed image offers (uraft::TextureConfidence), as uraft::RegistrationConfidence gives it
- * for any method. It doubles the work.
+ * field on the fixed grid, from the field, a registration of the swapped pair and the images, by a
+ * uraft::ConfidenceEstimator (SetConfidenceEstimator; by default the shipped learned one), as
+ * uraft::RegistrationConfidence gives it for any method. It doubles the work.
  *
  * \ingroup URAFT
  */
@@ -81,6 +82,8 @@ public:
   itkBooleanMacro(ComputeConfidence);
   /** The field's confidence in [0, 1] on the fixed grid; empty unless ComputeConfidence is on. */
   ConfidenceImageType * GetConfidenceOutput();
+  /** How the confidence is estimated; unset: the shipped learned confidence, loaded when first needed. */
+  void SetConfidenceEstimator(const uraft::ConfidenceEstimator & estimator);
 
   /** Every setting of the registration, as one value (uraft::URAFTSettings): the model file, device, threads,
    *  iterations, precision, the network's scale and residual passes, and the refinement of its field, which this
@@ -121,6 +124,7 @@ private:
   bool m_FlowEstimatorGiven{ false }; ///< set by SetFlowEstimator, not loaded from the settings' model file
   unsigned int m_IterationsRun{ 0 };
   bool m_ComputeConfidence{ false };
+  std::optional<uraft::ConfidenceEstimator> m_ConfidenceEstimator;
 };
 
 } // namespace itk

@@ -154,6 +154,15 @@ URAFTImageRegistrationFilter<TFixedImage, TMovingImage, TDisplacementField>::Get
 
 template <typename TFixedImage, typename TMovingImage, typename TDisplacementField>
 void
+URAFTImageRegistrationFilter<TFixedImage, TMovingImage, TDisplacementField>::SetConfidenceEstimator(
+  const uraft::ConfidenceEstimator & estimator)
+{
+  m_ConfidenceEstimator = estimator;
+  this->Modified();
+}
+
+template <typename TFixedImage, typename TMovingImage, typename TDisplacementField>
+void
 URAFTImageRegistrationFilter<TFixedImage, TMovingImage, TDisplacementField>::GenerateOutputInformation()
 {
   // The field lives on the fixed image's grid, whatever the moving image's.
@@ -263,7 +272,18 @@ URAFTImageRegistrationFilter<TFixedImage, TMovingImage, TDisplacementField>::Gen
     {
       itkExceptionMacro(<< "the backward registration for the confidence failed: " << error.what());
     }
-    const auto confidence = uraft::FieldConfidence(fixed, flow, backward);
+    if (!m_ConfidenceEstimator)
+    {
+      try
+      {
+        m_ConfidenceEstimator = uraft::ConfidenceEstimator::Learned();
+      }
+      catch (const std::exception & error)
+      {
+        itkExceptionMacro(<< error.what());
+      }
+    }
+    const auto confidence = m_ConfidenceEstimator->Estimate(fixed, moving, flow, backward);
     confidenceOutput->SetBufferedRegion(confidenceOutput->GetRequestedRegion());
     confidenceOutput->Allocate();
     ImageAlgorithm::Copy(confidence.GetPointer(), confidenceOutput, confidence->GetLargestPossibleRegion(),
@@ -296,6 +316,10 @@ URAFTImageRegistrationFilter<TFixedImage, TMovingImage, TDisplacementField>::Pri
   os << indent << "FieldRefiner: " << (m_FieldRefiner ? m_FieldRefiner->Describe() : "none") << std::endl;
   os << indent << "FlowEstimator: " << (m_FlowEstimator ? "loaded" : "not loaded") << std::endl;
   os << indent << "ComputeConfidence: " << (m_ComputeConfidence ? "On" : "Off") << std::endl;
+  os << indent << "ConfidenceEstimator: "
+     << (!m_ConfidenceEstimator ? "the shipped learned one"
+                                : m_ConfidenceEstimator->IsLearned() ? "learned" : "forward-backward agreement times texture")
+     << std::endl;
 }
 
 } // namespace itk

@@ -2,7 +2,6 @@
 #define uraftForwardBackwardConfidence_h
 
 #include "uraftImageTypes.h"
-#include "uraftRegistrationMethod.h"
 
 #include <torch/torch.h>
 
@@ -30,13 +29,8 @@ torch::Tensor ForwardBackwardConfidence(const torch::Tensor & forward, const tor
 ImageType::Pointer TextureConfidence(const ImageType * fixed);
 
 /** The confidence of a registration of `fixed`, on its grid: the forward-backward agreement of its flows (pixels)
- *  times the fixed image's TextureConfidence. What the filter's second output and RegistrationConfidence give. */
+ *  times the fixed image's TextureConfidence: what ConfidenceEstimator gives without a network. */
 ImageType::Pointer FieldConfidence(const ImageType * fixed, const torch::Tensor & forward, const torch::Tensor & backward);
-
-/** The confidence of `forward`, a field of `method` for (fixed, moving): FieldConfidence with the method's
- *  registration of the swapped pair on the fixed grid, started from zero. Costs one registration. */
-ImageType::Pointer RegistrationConfidence(RegistrationMethod & method, const ImageType * fixed, const ImageType * moving,
-                                          const DisplacementFieldType * forward);
 
 } // namespace uraft
 

@@ -1,6 +1,5 @@
 #include "uraftForwardBackwardConfidence.h"
 
-#include "uraftImageIO.h"
 #include "uraftSpatialTransformer.h"
 #include "uraftTensorImageBridge.h"
 
@@ -56,19 +55,6 @@ ImageType::Pointer
 FieldConfidence(const ImageType * fixed, const torch::Tensor & forward, const torch::Tensor & backward)
 {
   return TensorToImage(ForwardBackwardConfidence(forward, backward) * ImageToTensor(TextureConfidence(fixed)), fixed);
-}
-
-ImageType::Pointer
-RegistrationConfidence(RegistrationMethod & method, const ImageType * fixed, const ImageType * moving,
-                       const DisplacementFieldType * forward)
-{
-  const ImageType::Pointer movingOnGrid = ResampleOntoGrid(moving, fixed);
-  if (!SameGrid(forward, fixed))
-  {
-    throw std::invalid_argument("the forward field must lie on the fixed image's grid");
-  }
-  const DisplacementFieldType::Pointer backward = method.Register(movingOnGrid, fixed, nullptr);
-  return FieldConfidence(fixed, DisplacementFieldToFlow(forward), DisplacementFieldToFlow(backward));
 }
 
 } // namespace uraft

@@ -1,7 +1,10 @@
 #include "uraftForwardBackwardConfidence.h"
 
+#include "uraftConfidenceEstimator.h"
+
 #include "itkURAFTImageRegistrationFilter.h"
 #include "uraftImageIO.h"
+#include "uraftModelFile.h"
 #include "uraftRegistrationMethods.h"
 #include "uraftSyntheticImages.h"
 
@@ -9,6 +12,7 @@
 
 #include <gtest/gtest.h>
 
+#include <optional>
 #include <random>
 
 namespace
@@ -25,6 +29,71 @@ double Mean(const ImageType * image)
     sum += image->GetBufferPointer()[i];
   }
   return sum / static_cast<double>(n);
+}
+
+/** Mean confidence of the filter's second output over the left half, where the images match, and over the right
+ *  half, where the moving image was replaced by noise (8 pixels from the middle and the edges left out). */
+std::pair<double, double>
+ConfidenceBesideNoise(const std::optional<ConfidenceEstimator> & estimator)
+{
+  const synthetic::Grid grid;
+  const auto fixed = synthetic::MakeSpeckleImage(grid);
+  auto moving = synthetic::MakeSpeckleImage(grid);
+  std::mt19937 random(2);
+  std::uniform_real_distribution<float> noise(0.0f, 255.0f);
+  const auto size = moving->GetLargestPossibleRegion().GetSize();
+  for (itk::ImageRegionIterator<ImageType> it(moving, moving->GetBufferedRegion()); !it.IsAtEnd(); ++it)
+  {
+    if (it.GetIndex()[0] >= static_cast<itk::IndexValueType>(size[0] / 2))
+    {
+      it.Set(noise(random));
+    }
+  }
+  auto filter = itk::URAFTImageRegistrationFilter<ImageType, ImageType, DisplacementFieldType>::New();
+  filter->SetFixedImage(fixed);
+  filter->SetMovingImage(moving);
+  URAFTSettings settings;
+  settings.threads = 2;
+  filter->SetSettings(settings);
+  if (estimator)
+  {
+    filter->SetConfidenceEstimator(*estimator);
+  }
+  filter->ComputeConfidenceOn();
+  filter->Update();
+  const auto * confidence = filter->GetConfidenceOutput();
+  EXPECT_TRUE(SameGrid(confidence, fixed));
+  double left = 0.0, right = 0.0;
+  std::size_t leftCount = 0, rightCount = 0;
+  for (itk::ImageRegionConstIterator<ImageType> it(confidence, confidence->GetBufferedRegion()); !it.IsAtEnd(); ++it)
+  {
+    const auto x = it.GetIndex()[0];
+    if (x >= 8 && x < static_cast<itk::IndexValueType>(size[0] / 2) - 8)
+    {
+      left += it.Get();
+      ++leftCount;
+    }
+    else if (x >= static_cast<itk::IndexValueType>(size[0] / 2) + 8 && x < static_cast<itk::IndexValueType>(size[0]) - 8)
+    {
+      right += it.Get();
+      ++rightCount;
+    }
+  }
+  return { left / static_cast<double>(leftCount), right / static_cast<double>(rightCount) };
+}
+
+double
+IdentityConfidence(const ConfidenceEstimator & estimator)
+{
+  const synthetic::Grid grid;
+  const auto image = synthetic::MakeSpeckleImage(grid);
+  RegistrationMethodSettings settings;
+  settings.uraft.threads = 2;
+  auto method = CreateRegistrationMethod("uraft", settings);
+  const auto field = method->Register(image, image, nullptr);
+  const auto confidence = RegistrationConfidence(*method, image, image, field, estimator);
+  EXPECT_TRUE(SameGrid(confidence, image));
+  return Mean(confidence);
 }
 
 } // namespace
@@ -45,64 +114,40 @@ TEST(ForwardBackwardConfidence, IsOneWhereTheFlowsAreInverseAndFallsWithTheirMis
 
 TEST(ForwardBackwardConfidence, IdenticalImagesAreRegisteredWithFullConfidence)
 {
-  const synthetic::Grid grid;
-  const auto image = synthetic::MakeSpeckleImage(grid);
-  RegistrationMethodSettings settings;
-  settings.uraft.threads = 2;
-  auto method = CreateRegistrationMethod("uraft", settings);
-  const auto field = method->Register(image, image, nullptr);
-  const auto confidence = RegistrationConfidence(*method, image, image, field);
-  ASSERT_TRUE(SameGrid(confidence, image));
-  EXPECT_GT(Mean(confidence), 0.95);
+  EXPECT_GT(IdentityConfidence(ConfidenceEstimator()), 0.95);
 }
 
 TEST(ForwardBackwardConfidence, IsLowWhereTheMovingImageIsNoise)
 {
-  // The moving image's right half replaced by noise: the fields there have nothing to agree on.
-  const synthetic::Grid grid;
-  const auto fixed = synthetic::MakeSpeckleImage(grid);
-  auto moving = synthetic::MakeSpeckleImage(grid);
-  std::mt19937 random(2);
-  std::uniform_real_distribution<float> noise(0.0f, 255.0f);
-  const auto size = moving->GetLargestPossibleRegion().GetSize();
-  for (itk::ImageRegionIterator<ImageType> it(moving, moving->GetBufferedRegion()); !it.IsAtEnd(); ++it)
-  {
-    if (it.GetIndex()[0] >= static_cast<itk::IndexValueType>(size[0] / 2))
-    {
-      it.Set(noise(random));
-    }
-  }
-  auto filter = itk::URAFTImageRegistrationFilter<ImageType, ImageType, DisplacementFieldType>::New();
-  filter->SetFixedImage(fixed);
-  filter->SetMovingImage(moving);
-  URAFTSettings settings;
-  settings.threads = 2;
-  filter->SetSettings(settings);
-  filter->ComputeConfidenceOn();
-  filter->Update();
-  const auto * confidence = filter->GetConfidenceOutput();
-  ASSERT_TRUE(SameGrid(confidence, fixed));
-  double left = 0.0, right = 0.0;
-  std::size_t leftCount = 0, rightCount = 0;
-  for (itk::ImageRegionConstIterator<ImageType> it(confidence, confidence->GetBufferedRegion()); !it.IsAtEnd(); ++it)
-  {
-    const auto x = it.GetIndex()[0];
-    if (x >= 8 && x < static_cast<itk::IndexValueType>(size[0] / 2) - 8)
-    {
-      left += it.Get();
-      ++leftCount;
-    }
-    else if (x >= static_cast<itk::IndexValueType>(size[0] / 2) + 8 && x < static_cast<itk::IndexValueType>(size[0]) - 8)
-    {
-      right += it.Get();
-      ++rightCount;
-    }
-  }
-  left /= static_cast<double>(leftCount);
-  right /= static_cast<double>(rightCount);
+  const auto [left, right] = ConfidenceBesideNoise(ConfidenceEstimator());
   std::cout << "confidence where the images match " << left << ", over noise " << right << "\n";
   EXPECT_GT(left, 0.8);
   EXPECT_LT(right, 0.5 * left);
+}
+
+TEST(LearnedConfidence, IdenticalImagesAreRegisteredWithHighConfidence)
+{
+  // exp(-b): 0.9 is an expected error of 0.1 px.
+  EXPECT_GT(IdentityConfidence(ConfidenceEstimator::Learned()), 0.9);
+}
+
+TEST(LearnedConfidence, IsTheFiltersDefaultAndIsLowWhereTheMovingImageIsNoise)
+{
+  const auto [left, right] = ConfidenceBesideNoise(std::nullopt);
+  std::cout << "learned confidence where the images match " << left << ", over noise " << right << "\n";
+  EXPECT_GT(left, 0.8);
+  EXPECT_LT(right, 0.5 * left);
+  const auto [explicitLeft, explicitRight] = ConfidenceBesideNoise(ConfidenceEstimator::Learned());
+  EXPECT_DOUBLE_EQ(explicitLeft, left);
+  EXPECT_DOUBLE_EQ(explicitRight, right);
+}
+
+TEST(LearnedConfidence, RefusesAFileThatIsNotAConfidenceModel)
+{
+  EXPECT_THROW(ConfidenceEstimator::Learned(DefaultModelPath()), std::runtime_error); // a U-RAFT model, not one
+  EXPECT_THROW(ConfidenceEstimator::Learned("/no/such/confidence.pt"), std::runtime_error);
+  EXPECT_FALSE(ConfidenceEstimator().IsLearned());
+  EXPECT_TRUE(ConfidenceEstimator::Learned().IsLearned());
 }
 
 TEST(ForwardBackwardConfidence, TheFilterLeavesItEmptyUnlessAsked)

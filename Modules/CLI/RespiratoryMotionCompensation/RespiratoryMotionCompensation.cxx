@@ -6,6 +6,7 @@
 
 #include "uraftAtomicOutput.h"
 #include "uraftCommandLine.h"
+#include "uraftConfidenceEstimator.h"
 #include "uraftFlowEstimator.h"
 #include "uraftImageIO.h"
 #include "uraftMotionCompensation.h"
@@ -131,6 +132,18 @@ CompensationParameters Parameters(const cli::Arguments & a)
                                                                : RespiratorySignalMethod::PrincipalComponent;
   p.computeResidual = !a.GetBool("skipResidual");
   p.computeConfidence = a.HasValue("outputConfidenceSequence");
+  if (a.HasValue("confidenceModel"))
+  {
+    if (!p.computeConfidence)
+    {
+      throw cli::UsageError("--confidenceModel needs --outputConfidenceSequence");
+    }
+    p.confidenceModel = a.GetString("confidenceModel");
+  }
+  if (p.computeConfidence)
+  {
+    ConfidenceEstimator::Learned(p.confidenceModel); // a bad file is refused before any registration
+  }
   if ((a.GetInt("adaptationSteps") > 0 || a.HasValue("outputModel")) && p.method != "uraft")
   {
     throw cli::UsageError("--adaptationSteps and --outputModel adapt the U-RAFT network: use --registrationMethod uraft");

@@ -36,9 +36,16 @@
     <file fileExtensions=".igs.mha,.mha">
       <name>outputConfidenceSequence</name>
       <label>Confidence sequence</label>
-      <description><![CDATA[Every frame's field confidence in [0, 1] on the reference grid, from its agreement with a registration of the swapped pair; adds a mean-confidence column to the table and a red tint where the field is doubtful to the report. Costs one more registration per frame.]]></description>
+      <description><![CDATA[Every frame's field confidence in [0, 1] on the reference grid, learned from the field, a registration of the swapped pair and the images; adds a mean-confidence column to the table and a red tint where the field is doubtful to the report. Costs one more registration per frame.]]></description>
       <channel>output</channel>
       <longflag>outputConfidenceSequence</longflag>
+    </file>
+    <file fileExtensions=".pt">
+      <name>confidenceModel</name>
+      <label>Confidence model</label>
+      <description><![CDATA[The confidence model that estimates the confidence (URAFTTrainConfidence); default: the shipped one.]]></description>
+      <channel>input</channel>
+      <longflag>confidenceModel</longflag>
     </file>
     <table fileExtensions=".csv">
       <name>outputTable</name>

@@ -4,7 +4,7 @@
 #include "URAFTRegistrationXMLDescription.h"
 
 #include "uraftCommandLine.h"
-#include "uraftForwardBackwardConfidence.h"
+#include "uraftConfidenceEstimator.h"
 #include "uraftFrameWarp.h"
 #include "uraftImageIO.h"
 #include "uraftImageSimilarity.h"
@@ -46,6 +46,14 @@ int main(int argc, char * argv[])
     {
       itk::MultiThreaderBase::SetGlobalDefaultNumberOfThreads(a.GetInt("threads"));
     }
+    if (a.HasValue("confidenceModel") && !a.WasGiven("outputConfidenceVolume"))
+    {
+      throw cli::UsageError("--confidenceModel needs --outputConfidenceVolume");
+    }
+    // Loaded first, so that a bad file is refused before the registration.
+    const ConfidenceEstimator confidenceEstimator = a.WasGiven("outputConfidenceVolume")
+      ? ConfidenceEstimator::Learned(a.HasValue("confidenceModel") ? a.GetString("confidenceModel") : "")
+      : ConfidenceEstimator();
     cli::ProgressReporter progress("URAFTRegistration", "Deformable registration of two 2-D frames");
     const ImageType::Pointer fixed = WithFinitePixels(ReadImage(a.GetString("fixedVolume")));
     const ImageType::Pointer moving = WithFinitePixels(ReadImage(a.GetString("movingVolume")));
@@ -68,7 +76,7 @@ int main(int argc, char * argv[])
     if (a.WasGiven("outputConfidenceVolume"))
     {
       method->SetProgressObserver(nullptr); // the swapped pair's registration is not the module's progress
-      const ImageType::Pointer confidence = RegistrationConfidence(*method, fixed, moving, field);
+      const ImageType::Pointer confidence = RegistrationConfidence(*method, fixed, moving, field, confidenceEstimator);
       WriteImage(confidence, a.GetString("outputConfidenceVolume"));
       a.SetReturnValue("meanConfidence", MeanValue(confidence));
     }

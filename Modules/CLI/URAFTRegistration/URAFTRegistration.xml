@@ -43,10 +43,17 @@
     <image type="scalar" fileExtensions=".mha,.mhd,.nrrd,.nii,.nii.gz">
       <name>outputConfidenceVolume</name>
       <label>Output confidence</label>
-      <description><![CDATA[The field's per-pixel confidence in [0, 1] on the fixed grid, from its agreement with a registration of the swapped pair (1 where they agree, 0 where the field leaves the image); costs a second registration. Optional.]]></description>
+      <description><![CDATA[The field's per-pixel confidence in [0, 1] on the fixed grid, exp(-b) of the end-point error b (pixels) that the confidence model expects from the field, a registration of the swapped pair and the images; costs a second registration. Optional.]]></description>
       <channel>output</channel>
       <longflag>outputConfidenceVolume</longflag>
     </image>
+    <file fileExtensions=".pt">
+      <name>confidenceModel</name>
+      <label>Confidence model</label>
+      <description><![CDATA[The confidence model that estimates the confidence (URAFTTrainConfidence); default: the shipped one.]]></description>
+      <channel>input</channel>
+      <longflag>confidenceModel</longflag>
+    </file>
     <double>
       <name>meanDisplacement</name>
       <label>Mean displacement (mm)</label>

@@ -1,0 +1,190 @@
+#include "uraftConfidenceNetwork.h"
+
+#include "uraftAtomicOutput.h"
+#include "uraftSpatialTransformer.h"
+
+#include <torch/serialize.h>
+
+#include <stdexcept>
+
+namespace uraft
+{
+namespace
+{
+
+constexpr const char * FormatKey = "uraft.format";
+constexpr const char * FormatName = "U-RAFT confidence model";
+constexpr int64_t FormatVersion = 1;
+constexpr int64_t Width = 24;
+
+torch::Tensor
+Standardised(const torch::Tensor & images)
+{
+  const auto mean = images.mean({ 1, 2, 3 }, true);
+  const auto deviation = images.std({ 1, 2, 3 }, false, true);
+  return (images - mean) / (deviation + 1e-6);
+}
+
+/** Gaussian blur (sigma 3 pixels, radius 9) of (N, 1, H, W), the borders reflected. */
+torch::Tensor
+Blurred(const torch::Tensor & images)
+{
+  const auto offsets = torch::arange(-9, 10, images.options());
+  auto kernel = torch::exp(-offsets.pow(2) / 18.0);
+  kernel = kernel / kernel.sum();
+  namespace F = torch::nn::functional;
+  const auto padded = F::pad(images, F::PadFuncOptions({ 9, 9, 9, 9 }).mode(torch::kReflect));
+  return F::conv2d(F::conv2d(padded, kernel.view({ 1, 1, 1, 19 })), kernel.view({ 1, 1, 19, 1 }));
+}
+
+/** log of the local variance over the image's median local variance, bounded: how much texture a pixel has for its
+ *  image, which a convolution alone cannot tell. */
+torch::Tensor
+RelativeTexture(const torch::Tensor & standardised)
+{
+  const auto mean = Blurred(standardised);
+  const auto variance = (Blurred(standardised * standardised) - mean * mean).clamp_min(0.0);
+  const auto median = std::get<0>(variance.flatten(1).median(1)).view({ -1, 1, 1, 1 });
+  return torch::log((variance + 1e-6) / (median + 1e-6)).clamp(-8.0, 4.0);
+}
+
+std::string
+FirstLine(const std::string & text)
+{
+  return text.substr(0, text.find('\n'));
+}
+
+} // namespace
+
+torch::Tensor
+ConfidenceEvidence(const torch::Tensor & fixed, const torch::Tensor & moving, const torch::Tensor & forward,
+                   const torch::Tensor & backward)
+{
+  if (fixed.dim() != 4 || fixed.size(1) != 1 || moving.sizes() != fixed.sizes() || forward.dim() != 4 ||
+      forward.size(1) != 2 || forward.sizes() != backward.sizes() || forward.size(0) != fixed.size(0) ||
+      forward.size(2) != fixed.size(2) || forward.size(3) != fixed.size(3))
+  {
+    throw std::invalid_argument("confidence evidence needs images (N, 1, H, W) and flows (N, 2, H, W) of one size");
+  }
+  torch::NoGradGuard noGradient;
+  const auto fixedImage = Standardised(fixed.to(torch::kFloat));
+  const auto warped = WarpImage(Standardised(moving.to(torch::kFloat)), forward);
+  const auto mismatch = forward + WarpImage(backward, forward);
+  return torch::cat({ fixedImage, warped, (fixedImage - warped).abs(),
+                      torch::log1p(mismatch.pow(2).sum(1, true).sqrt()), InsideFrameMask(forward).to(torch::kFloat),
+                      torch::log1p(forward.pow(2).sum(1, true).sqrt()), RelativeTexture(fixedImage) },
+                    1);
+}
+
+ConfidenceNetworkImpl::ConfidenceNetworkImpl()
+{
+  namespace nn = torch::nn;
+  const auto dilated = [](int64_t in, int64_t dilation) {
+    return nn::Conv2d(nn::Conv2dOptions(in, Width, 3).padding(dilation).dilation(dilation));
+  };
+  m_Layers = register_module(
+    "layers", nn::Sequential(dilated(ConfidenceEvidenceChannels, 1), nn::ReLU(), dilated(Width, 2), nn::ReLU(),
+                             dilated(Width, 4), nn::ReLU(), dilated(Width, 8), nn::ReLU(),
+                             nn::Conv2d(nn::Conv2dOptions(Width, 1, 1))));
+}
+
+torch::Tensor
+ConfidenceNetworkImpl::forward(const torch::Tensor & evidence)
+{
+  // A floor of 0.01 px keeps the likelihood finite where a field is exact.
+  return torch::nn::functional::softplus(m_Layers->forward(evidence)) + 0.01;
+}
+
+torch::Tensor
+ConfidenceFromExpectedError(const torch::Tensor & expectedError)
+{
+  return torch::exp(-expectedError);
+}
+
+void
+SaveConfidenceModel(const ConfidenceModel & model, const std::filesystem::path & path)
+{
+  torch::serialize::OutputArchive archive;
+  archive.write(FormatKey, c10::IValue(std::string(FormatName)));
+  archive.write("uraft.format_version", c10::IValue(FormatVersion));
+  archive.write("uraft.training_data", c10::IValue(model.trainingData));
+  archive.write("uraft.training_steps", c10::IValue(model.trainingSteps));
+  ConfidenceNetwork onCPU;
+  torch::NoGradGuard noGradient;
+  const auto source = model.network->named_parameters();
+  for (auto & parameter : onCPU->named_parameters())
+  {
+    parameter.value().copy_(source[parameter.key()].to(torch::kCPU));
+  }
+  torch::serialize::OutputArchive weights;
+  onCPU->save(weights);
+  archive.write("uraft.weights", weights);
+
+  try
+  {
+    AtomicOutput output(path); // a reader never sees half a file
+    archive.save_to(output.TemporaryPath().string());
+    output.Commit();
+  }
+  catch (const std::exception & error)
+  {
+    throw std::runtime_error("cannot write confidence model " + path.string() + ": " + FirstLine(error.what()));
+  }
+}
+
+ConfidenceModel
+LoadConfidenceModel(const std::filesystem::path & path)
+{
+  if (!std::filesystem::is_regular_file(path))
+  {
+    throw std::runtime_error("confidence model file " + path.string() + " does not exist");
+  }
+  const auto notOne = [&path](const std::string & why) {
+    return std::runtime_error(path.string() + " is not a U-RAFT confidence model file (" + why + ")");
+  };
+  torch::serialize::InputArchive archive;
+  try
+  {
+    archive.load_from(path.string(), torch::Device(torch::kCPU));
+  }
+  catch (const std::exception &)
+  {
+    throw notOne("unreadable or truncated archive");
+  }
+  c10::IValue format, version, data, steps;
+  if (!archive.try_read(FormatKey, format) || !format.isString() || format.toStringRef() != FormatName)
+  {
+    throw notOne("foreign format tag");
+  }
+  if (!archive.try_read("uraft.format_version", version) || !version.isInt() || version.toInt() > FormatVersion)
+  {
+    throw notOne("a format version this build does not read");
+  }
+  ConfidenceModel model;
+  if (archive.try_read("uraft.training_data", data) && data.isString())
+  {
+    model.trainingData = data.toStringRef();
+  }
+  if (archive.try_read("uraft.training_steps", steps) && steps.isInt())
+  {
+    model.trainingSteps = steps.toInt();
+  }
+  model.network = ConfidenceNetwork();
+  try
+  {
+    torch::serialize::InputArchive weights;
+    if (!archive.try_read("uraft.weights", weights))
+    {
+      throw std::runtime_error("no weights");
+    }
+    model.network->load(weights);
+  }
+  catch (const std::exception & error)
+  {
+    throw notOne("weights do not match: " + FirstLine(error.what()));
+  }
+  model.network->eval();
+  return model;
+}
+
+} // namespace uraft

@@ -1,0 +1,118 @@
+#include "uraftConfidenceNetwork.h"
+
+#include <gtest/gtest.h>
+
+#include <fstream>
+
+#include <unistd.h>
+
+namespace
+{
+
+using namespace uraft;
+
+torch::Tensor
+Texture(int64_t size = 32)
+{
+  torch::manual_seed(3);
+  return torch::rand({ 1, 1, size, size }) * 200.0 + 10.0;
+}
+
+} // namespace
+
+TEST(ConfidenceEvidence, OfAnExactIdentityIsAgreementInsideTheFrame)
+{
+  const auto image = Texture();
+  const auto zero = torch::zeros({ 1, 2, 32, 32 });
+  const auto evidence = ConfidenceEvidence(image, image, zero, zero);
+  ASSERT_EQ(evidence.sizes(), (std::vector<int64_t>{ 1, ConfidenceEvidenceChannels, 32, 32 }));
+  EXPECT_NEAR(evidence[0][0].mean().item<double>(), 0.0, 1e-5); // standardised
+  EXPECT_NEAR(evidence[0][0].std().item<double>(), 1.0, 1e-2);
+  EXPECT_LT(evidence[0][2].abs().max().item<double>(), 1e-5); // no residual
+  EXPECT_EQ(evidence[0][3].abs().max().item<double>(), 0.0);  // no forward-backward mismatch
+  EXPECT_EQ(evidence[0][4].min().item<double>(), 1.0);        // every pixel stays inside
+  EXPECT_EQ(evidence[0][5].abs().max().item<double>(), 0.0);  // no motion
+}
+
+TEST(ConfidenceEvidence, TellsEchoFreeRegionsFromTexturedOnes)
+{
+  // The left half flat, as echo-free water is, the right half textured.
+  auto image = Texture(64);
+  image.slice(3, 0, 32).fill_(20.0);
+  const auto zero = torch::zeros({ 1, 2, 64, 64 });
+  const auto texture = ConfidenceEvidence(image, image, zero, zero)[0][6];
+  EXPECT_LT(texture.slice(1, 0, 16).max().item<double>(), -4.0);
+  EXPECT_GT(texture.slice(1, 48, 64).min().item<double>(), -1.0);
+  const auto brighter = ConfidenceEvidence(image * 3.0, image * 3.0, zero, zero)[0][6];
+  EXPECT_LT((brighter - texture).abs().max().item<double>(), 1e-3); // blind to gain
+}
+
+TEST(ConfidenceEvidence, IsBlindToGainAndSeesTheMismatchAndTheFrame)
+{
+  const auto image = Texture();
+  auto forward = torch::zeros({ 1, 2, 32, 32 });
+  forward[0][0].fill_(3.0);
+  auto backward = -forward.clone();
+  const auto reference = ConfidenceEvidence(image, image, forward, backward);
+  const auto brighter = ConfidenceEvidence(image, image * 1.7, forward, backward);
+  EXPECT_LT((reference.slice(1, 0, 3) - brighter.slice(1, 0, 3)).abs().max().item<double>(), 1e-4);
+  EXPECT_LT(reference[0][3].slice(1, 0, 28).abs().max().item<double>(), 1e-5); // inverse flows agree
+  EXPECT_EQ(reference[0][4].slice(1, 30, 32).max().item<double>(), 0.0);       // x + 3 leaves the image
+  EXPECT_NEAR(reference[0][5][5][5].item<double>(), std::log1p(3.0), 1e-5);
+  backward[0][1].fill_(2.0);
+  const auto disagreeing = ConfidenceEvidence(image, image, forward, backward);
+  EXPECT_NEAR(disagreeing[0][3][5][5].item<double>(), std::log1p(2.0), 1e-5);
+  EXPECT_THROW(ConfidenceEvidence(image, image, forward, torch::zeros({ 1, 2, 16, 16 })), std::invalid_argument);
+  EXPECT_THROW(ConfidenceEvidence(image, image.squeeze(0), forward, backward), std::invalid_argument);
+}
+
+TEST(ConfidenceNetwork, GivesAPositiveExpectedErrorAndAConfidenceInTheUnitInterval)
+{
+  ConfidenceNetwork network;
+  const auto image = Texture(40);
+  const auto zero = torch::zeros({ 1, 2, 40, 40 });
+  const auto expected = network->forward(ConfidenceEvidence(image, image, zero, zero));
+  ASSERT_EQ(expected.sizes(), (std::vector<int64_t>{ 1, 1, 40, 40 }));
+  EXPECT_GE(expected.min().item<double>(), 0.01);
+  const auto confidence = ConfidenceFromExpectedError(expected);
+  EXPECT_GT(confidence.min().item<double>(), 0.0);
+  EXPECT_LT(confidence.max().item<double>(), 1.0);
+  EXPECT_NEAR(ConfidenceFromExpectedError(torch::zeros({ 1 })).item<double>(), 1.0, 0.0);
+  EXPECT_NEAR(ConfidenceFromExpectedError(torch::ones({ 1 })).item<double>(), std::exp(-1.0), 1e-7);
+}
+
+TEST(ConfidenceModelFile, RoundTripsAndRefusesWhatIsNotOne)
+{
+  const auto directory = std::filesystem::temp_directory_path() / ("uraft-confidence-" + std::to_string(::getpid()));
+  std::filesystem::create_directories(directory);
+  torch::manual_seed(5);
+  ConfidenceModel model;
+  model.network = ConfidenceNetwork();
+  model.trainingData = "test pairs";
+  model.trainingSteps = 7;
+  SaveConfidenceModel(model, directory / "c.pt");
+  auto loaded = LoadConfidenceModel(directory / "c.pt");
+  EXPECT_EQ(loaded.trainingData, "test pairs");
+  EXPECT_EQ(loaded.trainingSteps, 7);
+  EXPECT_FALSE(loaded.network->is_training());
+  const auto evidence = torch::randn({ 1, ConfidenceEvidenceChannels, 24, 24 });
+  EXPECT_TRUE(torch::allclose(model.network->forward(evidence), loaded.network->forward(evidence)));
+  EXPECT_EQ(std::distance(std::filesystem::directory_iterator(directory), {}), 1); // no temporary file left
+
+  std::ofstream(directory / "garbage.pt") << "not an archive";
+  for (const auto & name : { "garbage.pt", "missing.pt" })
+  {
+    try
+    {
+      LoadConfidenceModel(directory / name);
+      ADD_FAILURE() << name << " was loaded";
+    }
+    catch (const std::runtime_error & error)
+    {
+      EXPECT_NE(std::string(error.what()).find(name), std::string::npos) << error.what();
+      EXPECT_EQ(std::string(error.what()).find('\n'), std::string::npos);
+    }
+  }
+  EXPECT_THROW(SaveConfidenceModel(model, directory / "no-such-folder" / "c.pt"), std::runtime_error);
+  std::filesystem::remove_all(directory);
+}

@@ -1,0 +1,150 @@
+// Trains the confidence network: pairs with a known answer, registered forward and backward by the U-RAFT
+// pipeline, teach it the expected end-point error of a field.
+
+#include "URAFTTrainConfidenceXMLDescription.h"
+
+#include "uraftCommandLine.h"
+#include "uraftConfidenceRegistrations.h"
+#include "uraftFlowEstimator.h"
+#include "uraftProgressReporter.h"
+#include "uraftRegistrationMethods.h"
+#include "uraftSequenceIO.h"
+#include "uraftTrainingData.h"
+
+#include <iostream>
+#include <sstream>
+
+namespace
+{
+
+using namespace uraft;
+
+/** Labelled pairs of the arguments' simulator and recordings, `count` of them in batches of one. */
+class LabelledPairs
+{
+public:
+  explicit LabelledPairs(const cli::Arguments & a)
+    : m_SimulatedShare(a.HasValue("trainingSequences") ? a.GetDouble("simulatedFraction") : 1.0)
+  {
+    m_Simulated.size = a.GetInt("cropSize");
+    if (m_SimulatedShare < 1.0)
+    {
+      std::vector<ImageSequence> sequences;
+      for (const auto & path : a.GetStringVector("trainingSequences"))
+      {
+        sequences.push_back(ReadSequence(path, 0.0, 2));
+      }
+      SequencePairOptions recorded;
+      recorded.size = a.GetInt("cropSize");
+      recorded.batchSize = 1;
+      recorded.maximumDownsampling = 3.2; // down to a 616-pixel side shrunk to 192
+      // Echo-free water and shadows, where a registration has nothing to go by, are what a confidence must see.
+      recorded.minimumContent = 0.25;
+      m_Recorded = MakeSequencePairSource(sequences, recorded);
+    }
+  }
+
+  TrainingSample Draw(std::mt19937_64 & random)
+  {
+    if (Uniform(random, 0.0, 1.0) < m_SimulatedShare)
+    {
+      return SimulatePair(m_Simulated, FirstTrainingSeed | (random() >> 24));
+    }
+    return WarpedPairs(m_Recorded(random).fixed, WarpedPairOptions{}, random);
+  }
+
+private:
+  double m_SimulatedShare;
+  SimulatedPairOptions m_Simulated;
+  SampleSource m_Recorded;
+};
+
+ConfidencePool
+RegisterPairs(LabelledPairs & pairs, RegistrationMethod & method, int count, std::mt19937_64 & random,
+              const std::string & label)
+{
+  cli::ProgressBar bar(label, count, std::cerr);
+  std::vector<ConfidencePool> pools;
+  for (int i = 0; i < count; ++i)
+  {
+    pools.push_back(RegisterForConfidence(method, pairs.Draw(random)));
+    bar.Update(i + 1);
+  }
+  bar.Finish();
+  return count > 0 ? ConcatenatePools(pools) : ConfidencePool{};
+}
+
+int
+DoIt(cli::Arguments & a)
+{
+  if (a.GetInt("cropSize") % 8 != 0)
+  {
+    throw cli::UsageError("--cropSize must be a multiple of 8");
+  }
+  if (!a.HasValue("outputModel"))
+  {
+    throw cli::UsageError("give --outputModel");
+  }
+  SetNumberOfThreads(a.GetInt("threads"));
+  RegistrationMethodSettings settings;
+  settings.uraft.threads = a.GetInt("threads");
+  if (a.HasValue("model"))
+  {
+    settings.uraft.modelFileName = a.GetString("model");
+  }
+  const auto method = CreateRegistrationMethod("uraft", settings);
+
+  std::mt19937_64 random(static_cast<std::uint64_t>(a.GetInt("seed")));
+  torch::manual_seed(a.GetInt("seed"));
+  ConfidenceModel model;
+  model.network = ConfidenceNetwork();
+  LabelledPairs pairs(a);
+  const ConfidencePool training = RegisterPairs(pairs, *method, a.GetInt("pairs"), random, "registering");
+  const ConfidencePool validation = RegisterPairs(pairs, *method, a.GetInt("validationPairs"), random, "validation");
+
+  ConfidenceTrainingOptions options;
+  options.steps = a.GetInt("steps");
+  options.batchSize = a.GetInt("batchSize");
+  options.learningRate = a.GetDouble("learningRate");
+  options.seed = static_cast<std::uint64_t>(a.GetInt("seed"));
+  cli::ProgressBar bar("training", options.steps, std::cerr);
+  const auto last = TrainConfidenceNetwork(model.network, training, validation, options,
+                                           [&bar](const ConfidenceTrainingProgress & progress) {
+                                             std::ostringstream status;
+                                             status << "loss " << progress.loss;
+                                             bar.Update(progress.step, status.str());
+                                           });
+  bar.Finish();
+
+  std::ostringstream description;
+  description << a.GetInt("pairs") << " pairs of " << a.GetInt("cropSize") << " px (simulated share "
+              << (a.HasValue("trainingSequences") ? a.GetDouble("simulatedFraction") : 1.0) << ")";
+  if (a.HasValue("trainingSequences"))
+  {
+    for (const auto & path : a.GetStringVector("trainingSequences"))
+    {
+      description << "; " << std::filesystem::path(path).filename().string();
+    }
+  }
+  description << "; registered by the U-RAFT pipeline"
+              << (a.HasValue("model") ? " of " + std::filesystem::path(a.GetString("model")).filename().string() : "")
+              << "; seed " << a.GetInt("seed");
+  model.trainingData = description.str();
+  model.trainingSteps = options.steps;
+  SaveConfidenceModel(model, a.GetString("outputModel"));
+
+  const double meanError = (training.error * training.mask).sum().item<double>() / training.mask.sum().item<double>();
+  std::cout << "Validation loss " << last.validationLoss << ", mean error of the training registrations " << meanError
+            << " px\n";
+  a.SetReturnValue("validationLoss", last.validationLoss);
+  a.SetReturnValue("meanError", meanError);
+  return EXIT_SUCCESS;
+}
+
+} // namespace
+
+int
+main(int argc, char * argv[])
+{
+  return cli::RunModule(URAFTTrainConfidenceXML, argc, argv, DoIt);
+}
