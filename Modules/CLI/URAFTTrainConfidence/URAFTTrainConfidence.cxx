@@ -19,55 +19,49 @@ namespace
 
 using namespace uraft;
 
-/** Labelled pairs of the arguments' simulator and recordings, `count` of them in batches of one. */
-class LabelledPairs
+/** Labelled pairs, one a batch, from the simulator and from the arguments' recordings warped by known flows. */
+SampleSource
+LabelledPairs(const cli::Arguments & a)
 {
-public:
-  explicit LabelledPairs(const cli::Arguments & a)
-    : m_SimulatedShare(a.HasValue("trainingSequences") ? a.GetDouble("simulatedFraction") : 1.0)
+  const double simulatedShare = a.HasValue("trainingSequences") ? a.GetDouble("simulatedFraction") : 1.0;
+  std::vector<std::pair<SampleSource, double>> sources;
+  if (simulatedShare > 0.0)
   {
-    m_Simulated.size = a.GetInt("cropSize");
-    if (m_SimulatedShare < 1.0)
-    {
-      std::vector<ImageSequence> sequences;
-      for (const auto & path : a.GetStringVector("trainingSequences"))
-      {
-        sequences.push_back(ReadSequence(path, 0.0, 2));
-      }
-      SequencePairOptions recorded;
-      recorded.size = a.GetInt("cropSize");
-      recorded.batchSize = 1;
-      recorded.maximumDownsampling = 3.2; // down to a 616-pixel side shrunk to 192
-      // Echo-free water and shadows, where a registration has nothing to go by, are what a confidence must see.
-      recorded.minimumContent = 0.25;
-      m_Recorded = MakeSequencePairSource(sequences, recorded);
-    }
+    SimulatedPairOptions simulated;
+    simulated.size = a.GetInt("cropSize");
+    simulated.batchSize = 1;
+    sources.emplace_back(MakeSimulatedPairSource(simulated), simulatedShare);
   }
-
-  TrainingSample Draw(std::mt19937_64 & random)
+  if (simulatedShare < 1.0)
   {
-    if (Uniform(random, 0.0, 1.0) < m_SimulatedShare)
+    std::vector<ImageSequence> sequences;
+    for (const auto & path : a.GetStringVector("trainingSequences"))
     {
-      return SimulatePair(m_Simulated, FirstTrainingSeed | (random() >> 24));
+      sequences.push_back(ReadSequence(path, 0.0, 2));
     }
-    return WarpedPairs(m_Recorded(random).fixed, WarpedPairOptions{}, random);
+    SequencePairOptions recorded;
+    recorded.size = a.GetInt("cropSize");
+    recorded.batchSize = 1;
+    recorded.maximumDownsampling = 3.2; // down to a 616-pixel side shrunk to 192
+    // Echo-free water and shadows, where a registration has nothing to go by, are what a confidence must see.
+    recorded.minimumContent = 0.25;
+    auto frames = MakeSequencePairSource(sequences, recorded);
+    sources.emplace_back(
+      [frames](std::mt19937_64 & random) { return WarpedPairs(frames(random).fixed, WarpedPairOptions{}, random); },
+      1.0 - simulatedShare);
   }
-
-private:
-  double m_SimulatedShare;
-  SimulatedPairOptions m_Simulated;
-  SampleSource m_Recorded;
-};
+  return MixSources(std::move(sources));
+}
 
 ConfidencePool
-RegisterPairs(LabelledPairs & pairs, RegistrationMethod & method, int count, std::mt19937_64 & random,
+RegisterPairs(const SampleSource & pairs, RegistrationMethod & method, int count, std::mt19937_64 & random,
               const std::string & label)
 {
   cli::ProgressBar bar(label, count, std::cerr);
   std::vector<ConfidencePool> pools;
   for (int i = 0; i < count; ++i)
   {
-    pools.push_back(RegisterForConfidence(method, pairs.Draw(random)));
+    pools.push_back(RegisterForConfidence(method, pairs(random)));
     bar.Update(i + 1);
   }
   bar.Finish();
@@ -98,7 +92,7 @@ DoIt(cli::Arguments & a)
   torch::manual_seed(a.GetInt("seed"));
   ConfidenceModel model;
   model.network = ConfidenceNetwork();
-  LabelledPairs pairs(a);
+  const SampleSource pairs = LabelledPairs(a);
   const ConfidencePool training = RegisterPairs(pairs, *method, a.GetInt("pairs"), random, "registering");
   const ConfidencePool validation = RegisterPairs(pairs, *method, a.GetInt("validationPairs"), random, "validation");
 
