@@ -11,8 +11,9 @@ namespace uraft
 {
 
 /** How the per-pixel confidence of a registration's field is estimated from the fixed image, the moving image on
- *  its grid and the forward and backward flows: by a learned confidence network (LearnedFieldConfidence), or by the
- *  forward-backward agreement times texture (FieldConfidence) where it holds none. Copies share the network, which
+ *  its grid and the forward and backward flows: by a learned confidence network (exp(-b) of the error b it expects
+ *  from their ConfidenceEvidence), or by the forward-backward agreement times texture (FieldConfidence) where it
+ *  holds none. Copies share the network, which
  *  estimation does not change, so that threads registering frames at once can use one estimator. */
 class ConfidenceEstimator
 {
