@@ -1,9 +1,11 @@
 // Timings of U-RAFT's parts with Google Benchmark, on 2 threads: encoder, correlation (all-pairs build and lookup
 // against the on-demand lookup), one update step, and a whole frame of a sequence (reference encoded once, warm
 // start from the previous flow) in float32 and in bfloat16; the refinements of the filter's field; and a whole
-// sequence registered as the compensation registers it, one frame at a time against frames in parallel.
+// sequence registered as the compensation registers it, one frame at a time against frames in parallel; the
+// confidence of a field from its forward and swapped registrations, learned against forward-backward times texture.
 //   URAFTMicroBenchmarks [--benchmark_filter=...]   (untrained weights: timings do not depend on them)
 
+#include "uraftConfidenceEstimator.h"
 #include "uraftCorrelationPyramid.h"
 #include "uraftFlowEstimator.h"
 #include "uraftOnDemandCorrelation.h"
@@ -319,6 +321,29 @@ PrincipalComponentSignal(benchmark::State & state)
   }
 }
 
+/** ConfidenceEstimator::Estimate on a range(0)-pixel square frame, its forward and swapped fields given (their
+ *  registrations are a frame's cost each, timed above): range(1) 1 is the learned confidence (the default), 0 the
+ *  forward-backward agreement times texture. */
+void
+Confidence(benchmark::State & state)
+{
+  Setup();
+  const auto size = state.range(0);
+  auto grid = ImageType::New();
+  grid->SetRegions(ImageType::SizeType{ { static_cast<unsigned>(size), static_cast<unsigned>(size) } });
+  const auto fixed = TensorToImage(torch::rand({ size, size }) * 255, grid);
+  const auto moving = TensorToImage(torch::rand({ size, size }) * 255, grid);
+  const auto forward = torch::randn({ 2, size, size });
+  const auto backward = -forward + 0.1 * torch::randn({ 2, size, size });
+  const bool learned = state.range(1) == 1;
+  const ConfidenceEstimator estimator = learned ? ConfidenceEstimator(ConfidenceNetwork()) : ConfidenceEstimator();
+  for (auto _ : state)
+  {
+    benchmark::DoNotOptimize(estimator.Estimate(fixed, moving, forward, backward));
+  }
+  state.SetLabel(learned ? "learned" : "forward-backward x texture");
+}
+
 } // namespace
 
 BENCHMARK(Encoder)->Arg(256)->Unit(benchmark::kMillisecond);
@@ -360,6 +385,8 @@ BENCHMARK(Refinement)
   ->Args({ 256, Ultrafast, -1 })
   ->Unit(benchmark::kMillisecond)
   ->UseRealTime();
+
+BENCHMARK(Confidence)->Args({ 256, 1 })->Args({ 256, 0 })->Unit(benchmark::kMillisecond)->UseRealTime();
 
 BENCHMARK(Sequence)->Args({ 96, 1 })->Args({ 96, 2 })->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(Warping)->Arg(240)->Unit(benchmark::kMillisecond)->UseRealTime();
