@@ -9,12 +9,7 @@ endforeach()
 file(REMOVE_RECURSE "${WORK}")
 set(prefix "${WORK}/prefix")
 
-function(run)
-  execute_process(COMMAND ${ARGN} RESULT_VARIABLE result OUTPUT_VARIABLE output ERROR_VARIABLE output)
-  if(NOT result EQUAL 0)
-    message(FATAL_ERROR "failed (${result}): ${ARGN}\n${output}")
-  endif()
-endfunction()
+include("${CMAKE_CURRENT_LIST_DIR}/../../CMake/URAFTRunProgram.cmake")
 
 run(${CMAKE_COMMAND} --install "${BUILD_DIR}" --prefix "${prefix}")
 foreach(file lib/cmake/URAFT/URAFTConfig.cmake lib/cmake/URAFT/URAFTConfigVersion.cmake

@@ -1,13 +1,7 @@
 # The network-only round trip: the full build exports training pairs (a simulated sequence and simulated pairs),
 # the network-only URAFTTrain trains a few steps on them, and the full build compensates the sequence with the
 # model it wrote. Called with -DBIN=<full build's bin> -DNETWORK_ONLY_BIN=<network-only bin> -DOUT=<folder>.
-function(run)
-  execute_process(COMMAND ${ARGN} RESULT_VARIABLE status OUTPUT_VARIABLE output ERROR_VARIABLE output)
-  if(NOT status EQUAL 0)
-    message(FATAL_ERROR "${ARGN} failed (${status}):\n${output}")
-  endif()
-  set(output "${output}" PARENT_SCOPE)
-endfunction()
+include("${CMAKE_CURRENT_LIST_DIR}/../../../../CMake/URAFTRunProgram.cmake")
 
 file(REMOVE_RECURSE "${OUT}")
 file(MAKE_DIRECTORY "${OUT}")

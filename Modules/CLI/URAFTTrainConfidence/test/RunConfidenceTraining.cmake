@@ -1,12 +1,6 @@
 # A confidence model trained on a simulated sequence, then used by the compensation; a file that is not one is
 # refused before any work. Called with -DBIN=<bin> -DOUT=<folder>.
-function(run)
-  execute_process(COMMAND ${ARGN} RESULT_VARIABLE status OUTPUT_VARIABLE output ERROR_VARIABLE output)
-  if(NOT status EQUAL 0)
-    message(FATAL_ERROR "${ARGN} failed (${status}):\n${output}")
-  endif()
-  set(output "${output}" PARENT_SCOPE)
-endfunction()
+include("${CMAKE_CURRENT_LIST_DIR}/../../../../CMake/URAFTRunProgram.cmake")
 
 file(REMOVE_RECURSE "${OUT}")
 file(MAKE_DIRECTORY "${OUT}")
