@@ -22,8 +22,10 @@ inline constexpr int64_t ConfidenceEvidenceChannels = 7;
 
 /** A learned per-pixel error scale, as SEA-RAFT's (Wang et al. 2024): from the evidence of a registration, the
  *  expected end-point error b(x) > 0 in pixels, the scale of an exponential law of the error, trained by its
- *  negative log-likelihood (uraft::ExpectedErrorLoss) on pairs with a known answer. Four 3 x 3 convolutions, dilated
- *  1, 2, 4 and 8 (a receptive field of 31 pixels), then one 1 x 1; about 17 k parameters. */
+ *  negative log-likelihood (uraft::ExpectedErrorLoss) on pairs with a known answer. Two paths, joined by a 1 x 1
+ *  convolution: four 3 x 3 convolutions dilated 1, 2, 4 and 8 at full resolution (a receptive field of 31 pixels),
+ *  and three dilated 1, 2 and 4 on the evidence averaged over 8 x 8 blocks, upsampled (about 128 pixels), so that a
+ *  pixel in a wide echo-free region knows how far the echoes are. About 29 k parameters. */
 class ConfidenceNetworkImpl : public torch::nn::Module
 {
 public:
@@ -32,7 +34,9 @@ public:
   torch::Tensor forward(const torch::Tensor & evidence);
 
 private:
-  torch::nn::Sequential m_Layers{ nullptr };
+  torch::nn::Sequential m_Fine{ nullptr };
+  torch::nn::Sequential m_Coarse{ nullptr };
+  torch::nn::Conv2d m_Head{ nullptr };
 };
 TORCH_MODULE(ConfidenceNetwork);
 

@@ -14,7 +14,8 @@ namespace
 
 constexpr const char * FormatKey = "uraft.format";
 constexpr const char * FormatName = "U-RAFT confidence model";
-constexpr int64_t FormatVersion = 1;
+constexpr int64_t FormatVersion = 2; // 2: the coarse path
+constexpr int64_t CoarseFactor = 8;
 constexpr int64_t Width = 24;
 
 torch::Tensor
@@ -82,17 +83,23 @@ ConfidenceNetworkImpl::ConfidenceNetworkImpl()
   const auto dilated = [](int64_t in, int64_t dilation) {
     return nn::Conv2d(nn::Conv2dOptions(in, Width, 3).padding(dilation).dilation(dilation));
   };
-  m_Layers = register_module(
-    "layers", nn::Sequential(dilated(ConfidenceEvidenceChannels, 1), nn::ReLU(), dilated(Width, 2), nn::ReLU(),
-                             dilated(Width, 4), nn::ReLU(), dilated(Width, 8), nn::ReLU(),
-                             nn::Conv2d(nn::Conv2dOptions(Width, 1, 1))));
+  m_Fine = register_module("fine", nn::Sequential(dilated(ConfidenceEvidenceChannels, 1), nn::ReLU(), dilated(Width, 2),
+                                                  nn::ReLU(), dilated(Width, 4), nn::ReLU(), dilated(Width, 8), nn::ReLU()));
+  m_Coarse = register_module("coarse", nn::Sequential(dilated(ConfidenceEvidenceChannels, 1), nn::ReLU(),
+                                                      dilated(Width, 2), nn::ReLU(), dilated(Width, 4), nn::ReLU()));
+  m_Head = register_module("head", nn::Conv2d(nn::Conv2dOptions(2 * Width, 1, 1)));
 }
 
 torch::Tensor
 ConfidenceNetworkImpl::forward(const torch::Tensor & evidence)
 {
+  namespace F = torch::nn::functional;
+  const std::vector<int64_t> size{ evidence.size(2), evidence.size(3) };
+  const auto blocks = F::avg_pool2d(evidence, F::AvgPool2dFuncOptions(CoarseFactor).ceil_mode(true));
+  const auto coarse = F::interpolate(m_Coarse->forward(blocks),
+                                     F::InterpolateFuncOptions().size(size).mode(torch::kBilinear).align_corners(false));
   // A floor of 0.01 px keeps the likelihood finite where a field is exact.
-  return torch::nn::functional::softplus(m_Layers->forward(evidence)) + 0.01;
+  return F::softplus(m_Head->forward(torch::cat({ m_Fine->forward(evidence), coarse }, 1))) + 0.01;
 }
 
 torch::Tensor
@@ -156,7 +163,7 @@ LoadConfidenceModel(const std::filesystem::path & path)
   {
     throw notOne("foreign format tag");
   }
-  if (!archive.try_read("uraft.format_version", version) || !version.isInt() || version.toInt() > FormatVersion)
+  if (!archive.try_read("uraft.format_version", version) || !version.isInt() || version.toInt() != FormatVersion)
   {
     throw notOne("a format version this build does not read");
   }

@@ -81,6 +81,20 @@ TEST(ConfidenceNetwork, GivesAPositiveExpectedErrorAndAConfidenceInTheUnitInterv
   EXPECT_NEAR(ConfidenceFromExpectedError(torch::ones({ 1 })).item<double>(), std::exp(-1.0), 1e-7);
 }
 
+TEST(ConfidenceNetwork, SeesEvidenceFartherThanItsFullResolutionPath)
+{
+  // A pixel 60 pixels from a change, twice the full-resolution path's reach, still feels it through the coarse one.
+  torch::manual_seed(9);
+  ConfidenceNetwork network;
+  const auto evidence = torch::randn({ 1, ConfidenceEvidenceChannels, 128, 128 });
+  auto changed = evidence.clone();
+  changed.slice(2, 0, 8).slice(3, 0, 8) += 5.0;
+  torch::NoGradGuard noGradient;
+  const auto difference = (network->forward(changed) - network->forward(evidence)).abs();
+  EXPECT_GT(difference[0][0][64][64].item<double>(), 0.0);
+  EXPECT_EQ(difference[0][0].slice(0, 120, 128).slice(1, 120, 128).max().item<double>(), 0.0); // beyond both reaches
+}
+
 TEST(ConfidenceModelFile, RoundTripsAndRefusesWhatIsNotOne)
 {
   const auto directory = std::filesystem::temp_directory_path() / ("uraft-confidence-" + std::to_string(::getpid()));
@@ -100,6 +114,20 @@ TEST(ConfidenceModelFile, RoundTripsAndRefusesWhatIsNotOne)
   EXPECT_EQ(std::distance(std::filesystem::directory_iterator(directory), {}), 1); // no temporary file left
 
   std::ofstream(directory / "garbage.pt") << "not an archive";
+  torch::serialize::OutputArchive older; // a model of the first format, without the coarse path
+  older.write("uraft.format", c10::IValue(std::string("U-RAFT confidence model")));
+  older.write("uraft.format_version", c10::IValue(int64_t{ 1 }));
+  older.save_to((directory / "version-1.pt").string());
+  try
+  {
+    LoadConfidenceModel(directory / "version-1.pt");
+    ADD_FAILURE() << "a version-1 file was loaded";
+  }
+  catch (const std::runtime_error & error)
+  {
+    EXPECT_NE(std::string(error.what()).find("format version"), std::string::npos) << error.what();
+  }
+  std::filesystem::remove(directory / "version-1.pt");
   for (const auto & name : { "garbage.pt", "missing.pt" })
   {
     try
