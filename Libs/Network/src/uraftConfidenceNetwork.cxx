@@ -14,7 +14,7 @@ namespace
 
 constexpr const char * FormatKey = "uraft.format";
 constexpr const char * FormatName = "U-RAFT confidence model";
-constexpr int64_t FormatVersion = 2; // 2: the coarse path
+constexpr int64_t FormatVersion = 3; // 2: the coarse path; 3: the field's roughness
 constexpr int64_t CoarseFactor = 8;
 constexpr int64_t Width = 24;
 
@@ -26,16 +26,21 @@ Standardised(const torch::Tensor & images)
   return (images - mean) / (deviation + 1e-6);
 }
 
-/** Gaussian blur (sigma 3 pixels, radius 9) of (N, 1, H, W), the borders reflected. */
+/** Gaussian blur of (N, C, H, W), each channel alone, sigma in pixels, the borders replicated. */
 torch::Tensor
-Blurred(const torch::Tensor & images)
+Blurred(const torch::Tensor & images, double sigma)
 {
-  const auto offsets = torch::arange(-9, 10, images.options());
-  auto kernel = torch::exp(-offsets.pow(2) / 18.0);
+  const auto radius = static_cast<int64_t>(3.0 * sigma);
+  const auto offsets = torch::arange(-radius, radius + 1, images.options());
+  auto kernel = torch::exp(-offsets.pow(2) / (2.0 * sigma * sigma));
   kernel = kernel / kernel.sum();
   namespace F = torch::nn::functional;
-  const auto padded = F::pad(images, F::PadFuncOptions({ 9, 9, 9, 9 }).mode(torch::kReflect));
-  return F::conv2d(F::conv2d(padded, kernel.view({ 1, 1, 1, 19 })), kernel.view({ 1, 1, 19, 1 }));
+  const auto channels = images.size(1);
+  const auto padded = F::pad(images, F::PadFuncOptions({ radius, radius, radius, radius }).mode(torch::kReplicate));
+  const auto rows = F::conv2d(padded, kernel.view({ 1, 1, 1, -1 }).expand({ channels, 1, 1, 2 * radius + 1 }),
+                              F::Conv2dFuncOptions().groups(channels));
+  return F::conv2d(rows, kernel.view({ 1, 1, -1, 1 }).expand({ channels, 1, 2 * radius + 1, 1 }),
+                   F::Conv2dFuncOptions().groups(channels));
 }
 
 /** log of the local variance over the image's median local variance, bounded: how much texture a pixel has for its
@@ -43,10 +48,18 @@ Blurred(const torch::Tensor & images)
 torch::Tensor
 RelativeTexture(const torch::Tensor & standardised)
 {
-  const auto mean = Blurred(standardised);
-  const auto variance = (Blurred(standardised * standardised) - mean * mean).clamp_min(0.0);
+  const auto mean = Blurred(standardised, 3.0);
+  const auto variance = (Blurred(standardised * standardised, 3.0) - mean * mean).clamp_min(0.0);
   const auto median = std::get<0>(variance.flatten(1).median(1)).view({ -1, 1, 1, 1 });
   return torch::log((variance + 1e-6) / (median + 1e-6)).clamp(-8.0, 4.0);
+}
+
+/** |u - G * u|, G a Gaussian of 9 pixels: how far a field departs from its own smooth version, where a smooth
+ *  motion was registered with errors. A convolution of |u| alone cannot see it. */
+torch::Tensor
+Roughness(const torch::Tensor & flow)
+{
+  return (flow - Blurred(flow, 9.0)).pow(2).sum(1, true).sqrt();
 }
 
 std::string
@@ -73,7 +86,8 @@ ConfidenceEvidence(const torch::Tensor & fixed, const torch::Tensor & moving, co
   const auto mismatch = forward + WarpImage(backward, forward);
   return torch::cat({ fixedImage, warped, (fixedImage - warped).abs(),
                       torch::log1p(mismatch.pow(2).sum(1, true).sqrt()), InsideFrameMask(forward).to(torch::kFloat),
-                      torch::log1p(forward.pow(2).sum(1, true).sqrt()), RelativeTexture(fixedImage) },
+                      torch::log1p(forward.pow(2).sum(1, true).sqrt()), RelativeTexture(fixedImage),
+                      torch::log1p(Roughness(forward.to(torch::kFloat))) },
                     1);
 }
 

@@ -32,6 +32,20 @@ TEST(ConfidenceEvidence, OfAnExactIdentityIsAgreementInsideTheFrame)
   EXPECT_EQ(evidence[0][3].abs().max().item<double>(), 0.0);  // no forward-backward mismatch
   EXPECT_EQ(evidence[0][4].min().item<double>(), 1.0);        // every pixel stays inside
   EXPECT_EQ(evidence[0][5].abs().max().item<double>(), 0.0);  // no motion
+  EXPECT_EQ(evidence[0][7].abs().max().item<double>(), 0.0);  // a smooth field
+}
+
+TEST(ConfidenceEvidence, SeesWhereTheFieldIsRough)
+{
+  const auto image = Texture(64);
+  auto forward = torch::zeros({ 1, 2, 64, 64 });
+  forward[0][0].fill_(2.5); // a translation is as smooth as a field can be
+  const auto smooth = ConfidenceEvidence(image, image, forward, -forward)[0][7];
+  EXPECT_LT(smooth.abs().max().item<double>(), 1e-5);
+  forward[0][1].slice(0, 40, 44).slice(1, 40, 44).fill_(1.5); // a jump in a small patch
+  const auto rough = ConfidenceEvidence(image, image, forward, -forward)[0][7];
+  EXPECT_GT(rough.slice(0, 40, 44).slice(1, 40, 44).min().item<double>(), 0.5);
+  EXPECT_LT(rough.slice(0, 0, 8).slice(1, 0, 8).abs().max().item<double>(), 1e-5); // beyond the blur
 }
 
 TEST(ConfidenceEvidence, TellsEchoFreeRegionsFromTexturedOnes)
