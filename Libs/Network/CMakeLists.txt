@@ -8,6 +8,7 @@ add_library(URAFTNetwork STATIC
   src/uraftConvGRU.cxx
   src/uraftUpdateBlock.cxx
   src/uraftRAFT.cxx
+  src/uraftFineUpdateBlock.cxx
   src/uraftImagePreprocessing.cxx
   src/uraftSpatialTransformer.cxx
   src/uraftModelFile.cxx
@@ -31,5 +32,6 @@ if(BUILD_TESTING)
       test/uraftNetworkGridTest.cxx
       test/uraftOnDemandCorrelationTest.cxx
       test/uraftConfidenceNetworkTest.cxx
+      test/uraftFineUpdateBlockTest.cxx
     LIBRARIES URAFTNetwork)
 endif()

@@ -11,7 +11,8 @@ add_library(URAFTTraining STATIC
   src/uraftDistributedTraining.cxx
   src/uraftTrainer.cxx
   src/uraftModelDiagnostics.cxx
-  src/uraftConfidenceTraining.cxx)
+  src/uraftConfidenceTraining.cxx
+  src/uraftFineUpdateTraining.cxx)
 target_include_directories(URAFTTraining PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
 target_link_libraries(URAFTTraining PUBLIC URAFTNetwork URAFTAtomicOutput)
 uraft_target_warnings(URAFTTraining)
@@ -41,6 +42,7 @@ if(BUILD_TESTING)
       test/uraftCensusLossTest.cxx
       test/uraftFeatureMatchingLossTest.cxx
       test/uraftConfidenceTrainingTest.cxx
+      test/uraftFineUpdateTrainingTest.cxx
       test/uraftTrainerTest.cxx
       test/uraftTrainingDatasetTest.cxx
       test/uraftDistributedTrainingTest.cxx

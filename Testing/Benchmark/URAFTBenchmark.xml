@@ -137,7 +137,7 @@
     <integer>
       <name>residualPasses</name>
       <label>Residual passes</label>
-      <description><![CDATA[Passes of the networks on what their fields leave, each seeing the frames at twice their resolution. -1 (the default) is the pipeline's choice: none with a refinement, two with --fieldRefinement none.]]></description>
+      <description><![CDATA[Passes of the networks on what their fields leave, each seeing the frames at twice their resolution. -1 (the default) is the pipeline's choice: none with a refinement, two with --fieldRefinement none (none for a model with a fine update, which runs instead).]]></description>
       <longflag>residualPasses</longflag>
       <default>-1</default>
       <constraints><minimum>-1</minimum><maximum>8</maximum><step>1</step></constraints>

@@ -62,6 +62,11 @@ public:
   int GetResidualPasses() const { return m_ResidualPasses; }
   /** The network scale of the residual passes: the nearly aligned pair is seen at twice its resolution. */
   static constexpr double ResidualScale = 2.0;
+  /** Iterations of the model's fine update (FineUpdateBlock) after each estimate, at the images' own resolution;
+   *  negative (the default): the model's own count; 0 skips it. Nothing for a model without one. */
+  void SetFineUpdateIterations(int iterations) { m_FineUpdateIterations = iterations; }
+  /** The iterations an estimate runs: 0 when the model has no fine update. */
+  int FineUpdateIterations() const;
   /** See InferencePrecision; BFloat16 needs the CPU device. Auto by default. */
   void SetPrecision(InferencePrecision precision);
   InferencePrecision GetPrecision() const { return m_Precision; }
@@ -109,6 +114,8 @@ private:
   InferencePrecision m_Precision = InferencePrecision::Auto;
   double m_NetworkScale = 1.0;
   int m_ResidualPasses = 0;
+  int m_FineUpdateIterations = -1;
+  torch::Tensor m_FineReference; ///< the reference normalised at its own resolution, for the fine update
   std::unique_ptr<FlowEstimator> m_ResidualEstimator; ///< created on first use; caches its own reference encoding
   bool m_ZeroMotionCalibration = true;
   torch::Tensor m_ZeroMotionResponse; ///< padded flow of the reference to itself, for the settings below

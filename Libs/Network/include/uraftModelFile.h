@@ -1,6 +1,7 @@
 #ifndef uraftModelFile_h
 #define uraftModelFile_h
 
+#include "uraftFineUpdateBlock.h"
 #include "uraftImagePreprocessing.h"
 #include "uraftRAFT.h"
 
@@ -33,23 +34,27 @@ struct ModelMetadata
   std::string projectVersion;
   std::string created; ///< ISO 8601 time stamp
   WeightStorage weightStorage = WeightStorage::Float32;
+  int fineUpdateIterations = 0; ///< iterations of the model's fine update at inference (0 when it has none)
 };
 
 struct Model
 {
   RAFT network{ nullptr };
+  FineUpdateBlock fineUpdate{ nullptr }; ///< null when the model has none
   ModelMetadata metadata;
 };
 
 /** Writes weights and metadata (a LibTorch archive with a format tag), atomically, the weights as
- *  `metadata.weightStorage` says (float16 files carry format version 2, which older builds refuse). */
+ *  `metadata.weightStorage` says (float16 files carry format version 2, files with a fine update version 3, which
+ *  older builds refuse). */
 void SaveModel(const Model & model, const std::filesystem::path & path);
 
 /** Loads a model file; a missing, truncated, foreign or incompatible file throws std::runtime_error with a
  *  one-line message naming the file. The network is returned in evaluation mode on the CPU. */
 Model LoadModel(const std::filesystem::path & path);
 
-/** Copies every parameter and buffer of `source`'s network into `target`'s, which has the same architecture. */
+/** Copies every parameter and buffer of `source`'s network and fine update into `target`'s, which has the same
+ *  architecture. */
 void CopyWeights(const Model & source, Model & target);
 
 /** A model with a network of its own: the same configuration, weights and metadata, sharing no tensor. */

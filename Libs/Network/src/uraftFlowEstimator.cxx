@@ -109,6 +109,19 @@ FlowEstimator::FlowEstimator(Model model, torch::Device device)
   {
     m_Model.network->eval();
   }
+  if (m_Model.fineUpdate)
+  {
+    const auto fineParameters = m_Model.fineUpdate->parameters();
+    if (std::any_of(fineParameters.begin(), fineParameters.end(),
+                    [this](const torch::Tensor & p) { return p.device() != m_Device; }))
+    {
+      m_Model.fineUpdate->to(m_Device);
+    }
+    if (m_Model.fineUpdate->is_training())
+    {
+      m_Model.fineUpdate->eval();
+    }
+  }
 }
 
 void
@@ -180,6 +193,7 @@ FlowEstimator::ResidualEstimator()
   residual.SetZeroMotionCalibration(m_ZeroMotionCalibration);
   residual.SetPrecision(m_Precision);
   residual.SetNetworkScale(ResidualScale);
+  residual.SetFineUpdateIterations(m_FineUpdateIterations);
   return residual;
 }
 
@@ -292,6 +306,7 @@ FlowEstimator::SetReference(const torch::Tensor & fixed)
   }
   m_ReferenceGrid = grid;
   m_ReferenceImage = fixed.to(torch::kFloat, /*non_blocking=*/false, /*copy=*/true);
+  m_FineReference = torch::Tensor();
   m_ZeroMotionResponse = torch::Tensor();
 }
 
@@ -349,8 +364,30 @@ FlowEstimator::EstimateOnce(const torch::Tensor & moving, const torch::Tensor & 
     }
     padded = padded - m_ZeroMotionResponse;
   }
-  const auto flow = m_ReferenceGrid.FlowsFromNetwork(padded).squeeze(0);
-  return flow.to(torch::kCPU).contiguous();
+  auto flow = m_ReferenceGrid.FlowsFromNetwork(padded);
+  if (const int fineIterations = FineUpdateIterations(); fineIterations > 0)
+  {
+    const auto normalised = [this](const torch::Tensor & image) {
+      return NormalizeIntensity(image.to(torch::kFloat).unsqueeze(0).unsqueeze(0), m_Model.metadata.normalization)
+        .to(m_Device);
+    };
+    if (!m_FineReference.defined())
+    {
+      m_FineReference = normalised(m_ReferenceImage);
+    }
+    flow = m_Model.fineUpdate(m_FineReference, normalised(moving), flow, fineIterations).back();
+  }
+  return flow.squeeze(0).to(torch::kCPU).contiguous();
+}
+
+int
+FlowEstimator::FineUpdateIterations() const
+{
+  if (!m_Model.fineUpdate)
+  {
+    return 0;
+  }
+  return m_FineUpdateIterations < 0 ? m_Model.metadata.fineUpdateIterations : m_FineUpdateIterations;
 }
 
 } // namespace uraft

@@ -14,8 +14,9 @@ namespace
 
 constexpr const char * FormatKey = "uraft.format";
 constexpr const char * FormatName = "U-RAFT model";
-constexpr int64_t FormatVersion = 2; // 2: optional float16 weights (uraft.weight_storage)
-constexpr int64_t Float32FormatVersion = 1; // what float32 files still carry, so older builds read them
+constexpr int64_t FormatVersion = 3; // 2: optional float16 weights (uraft.weight_storage); 3: the fine update
+constexpr int64_t HalfFormatVersion = 2;    // what float16 files without a fine update carry
+constexpr int64_t Float32FormatVersion = 1; // what float32 files without one carry, so older builds read them
 
 void
 WriteString(torch::serialize::OutputArchive & archive, const std::string & key, const std::string & value)
@@ -142,7 +143,9 @@ SaveModel(const Model & trained, const std::filesystem::path & path)
   torch::serialize::OutputArchive archive;
   WriteString(archive, FormatKey, FormatName);
   const bool half = model.metadata.weightStorage == WeightStorage::Float16;
-  archive.write("uraft.format_version", c10::IValue(half ? FormatVersion : Float32FormatVersion));
+  const bool fine = static_cast<bool>(model.fineUpdate);
+  const int64_t version = fine ? FormatVersion : half ? HalfFormatVersion : Float32FormatVersion;
+  archive.write("uraft.format_version", c10::IValue(version));
   WriteString(archive, "uraft.variant", ToString(model.metadata.variant));
   archive.write("uraft.iterations", c10::IValue(static_cast<int64_t>(model.metadata.iterations)));
   archive.write("uraft.normalization.lower", c10::IValue(model.metadata.normalization.lowerPercentile));
@@ -151,17 +154,28 @@ SaveModel(const Model & trained, const std::filesystem::path & path)
   archive.write("uraft.training_steps", c10::IValue(model.metadata.trainingSteps));
   WriteString(archive, "uraft.project_version", model.metadata.projectVersion);
   WriteString(archive, "uraft.created", model.metadata.created);
-  torch::serialize::OutputArchive weights;
-  if (half)
+  if (version >= HalfFormatVersion)
   {
-    WriteString(archive, "uraft.weight_storage", ToString(WeightStorage::Float16));
-    SaveHalfPrecision(*model.network, weights);
+    WriteString(archive, "uraft.weight_storage", ToString(model.metadata.weightStorage));
   }
-  else
+  const auto save = [half, &archive](const torch::nn::Module & module, const std::string & key) {
+    torch::serialize::OutputArchive weights;
+    if (half)
+    {
+      SaveHalfPrecision(module, weights);
+    }
+    else
+    {
+      module.save(weights);
+    }
+    archive.write(key, weights);
+  };
+  save(*model.network, "uraft.weights");
+  if (fine)
   {
-    model.network->save(weights);
+    archive.write("uraft.fine_update_iterations", c10::IValue(static_cast<int64_t>(model.metadata.fineUpdateIterations)));
+    save(*model.fineUpdate, "uraft.fine_update");
   }
-  archive.write("uraft.weights", weights);
 
   // Written beside the target and renamed, so a reader never sees half a file.
   auto temporary = path;
@@ -215,9 +229,13 @@ LoadModel(const std::filesystem::path & path)
     model.metadata.trainingSteps = static_cast<int64_t>(ReadNumber(archive, "uraft.training_steps"));
     model.metadata.projectVersion = ReadString(archive, "uraft.project_version");
     model.metadata.created = ReadString(archive, "uraft.created");
-    if (version >= 2)
+    if (version >= HalfFormatVersion)
     {
       model.metadata.weightStorage = ParseWeightStorage(ReadString(archive, "uraft.weight_storage"));
+    }
+    if (version >= FormatVersion)
+    {
+      model.metadata.fineUpdateIterations = static_cast<int>(ReadNumber(archive, "uraft.fine_update_iterations"));
     }
   }
   catch (const std::exception & error)
@@ -225,20 +243,29 @@ LoadModel(const std::filesystem::path & path)
     throw std::runtime_error(path.string() + " is not a U-RAFT model file (" + FirstLine(error.what()) + ")");
   }
   model.network = RAFT(RAFTConfiguration::For(model.metadata.variant));
-  try
-  {
+  const auto load = [&archive, &model](torch::nn::Module & module, const std::string & key) {
     torch::serialize::InputArchive weights;
-    if (!archive.try_read("uraft.weights", weights))
+    if (!archive.try_read(key, weights))
     {
-      throw std::runtime_error("no weights");
+      throw std::runtime_error("no " + key);
     }
     if (model.metadata.weightStorage == WeightStorage::Float16)
     {
-      LoadHalfPrecision(*model.network, weights);
+      LoadHalfPrecision(module, weights);
     }
     else
     {
-      model.network->load(weights);
+      module.load(weights);
+    }
+  };
+  try
+  {
+    load(*model.network, "uraft.weights");
+    if (model.metadata.fineUpdateIterations > 0)
+    {
+      model.fineUpdate = FineUpdateBlock();
+      load(*model.fineUpdate, "uraft.fine_update");
+      model.fineUpdate->eval();
     }
   }
   catch (const std::exception & error)
@@ -279,14 +306,17 @@ DefaultModelPath()
                            " under share/URAFT/Models beside the executable's folder; set URAFT_MODEL or pass --model)");
 }
 
+namespace
+{
+
 void
-CopyWeights(const Model & source, Model & target)
+CopyModuleWeights(const torch::nn::Module & source, torch::nn::Module & target)
 {
   torch::NoGradGuard noGrad;
-  const auto parameters = source.network->parameters();
-  auto targetParameters = target.network->parameters();
-  const auto buffers = source.network->buffers();
-  auto targetBuffers = target.network->buffers();
+  const auto parameters = source.parameters();
+  auto targetParameters = target.parameters();
+  const auto buffers = source.buffers();
+  auto targetBuffers = target.buffers();
   if (parameters.size() != targetParameters.size() || buffers.size() != targetBuffers.size())
   {
     throw std::invalid_argument("CopyWeights: the networks have different architectures");
@@ -301,13 +331,37 @@ CopyWeights(const Model & source, Model & target)
   }
 }
 
+} // namespace
+
+void
+CopyWeights(const Model & source, Model & target)
+{
+  if (static_cast<bool>(source.fineUpdate) != static_cast<bool>(target.fineUpdate))
+  {
+    throw std::invalid_argument("CopyWeights: one model has a fine update and the other none");
+  }
+  CopyModuleWeights(*source.network, *target.network);
+  if (source.fineUpdate)
+  {
+    CopyModuleWeights(*source.fineUpdate, *target.fineUpdate);
+  }
+}
+
 Model
 CloneModel(const Model & model)
 {
   Model copy = model;
   copy.network = RAFT(model.network->Configuration());
+  if (model.fineUpdate)
+  {
+    copy.fineUpdate = FineUpdateBlock();
+  }
   CopyWeights(model, copy);
   copy.network->train(model.network->is_training());
+  if (model.fineUpdate)
+  {
+    copy.fineUpdate->train(model.fineUpdate->is_training());
+  }
   return copy;
 }
 

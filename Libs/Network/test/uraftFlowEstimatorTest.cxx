@@ -95,6 +95,36 @@ TEST(FlowEstimator, ZeroMotionCalibrationSubtractsTheStillPairsEstimate)
   EXPECT_TRUE(torch::allclose(calibrated.Estimate(other, other), zeros, 0.0, 1e-5));
 }
 
+TEST(FlowEstimator, AModelsFineUpdateCorrectsEveryEstimateUnlessItIsTurnedOff)
+{
+  torch::manual_seed(5);
+  const auto fixed = torch::rand({ 70, 90 });
+  const auto moving = torch::rand({ 70, 90 });
+  FlowEstimator plain(UntrainedModel());
+  const auto network = plain.Estimate(fixed, moving);
+  EXPECT_EQ(plain.FineUpdateIterations(), 0);
+
+  // A fine update whose last layer adds (0.25, -0.5) px every iteration, whatever it sees.
+  Model model = UntrainedModel();
+  model.fineUpdate = FineUpdateBlock();
+  model.metadata.fineUpdateIterations = 2;
+  {
+    torch::NoGradGuard noGrad;
+    auto bias = model.fineUpdate->named_parameters()["layers.10.bias"];
+    const auto blocks = FineUpdateBlockImpl::BlockSize * FineUpdateBlockImpl::BlockSize;
+    bias.slice(0, 0, blocks).fill_(0.25);
+    bias.slice(0, blocks).fill_(-0.5);
+  }
+  FlowEstimator fine(model);
+  EXPECT_EQ(fine.FineUpdateIterations(), 2);
+  const auto corrected = fine.Estimate(fixed, moving);
+  ASSERT_EQ(corrected.sizes(), network.sizes());
+  EXPECT_NEAR((corrected[0] - network[0]).mean().item<double>(), 0.5, 1e-4);
+  EXPECT_NEAR((corrected[1] - network[1]).mean().item<double>(), -1.0, 1e-4);
+  fine.SetFineUpdateIterations(0);
+  EXPECT_TRUE(torch::allclose(fine.Estimate(fixed, moving), network, 1e-5, 1e-5));
+}
+
 TEST(FlowEstimator, MemoryBudgetRefusesHugeFramesClearly)
 {
   FlowEstimator estimator(UntrainedModel());

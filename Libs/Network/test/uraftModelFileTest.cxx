@@ -54,6 +54,54 @@ TEST(ModelFile, RoundTripKeepsWeightsAndMetadata)
   }
 }
 
+TEST(ModelFile, AFineUpdateTravelsWithItsIterationsAndAModelWithoutOneStaysReadableByOlderBuilds)
+{
+  for (auto storage : { WeightStorage::Float32, WeightStorage::Float16 })
+  {
+    auto model = RandomModel(RAFTVariant::Small);
+    model.metadata.weightStorage = storage;
+    model.fineUpdate = FineUpdateBlock();
+    {
+      torch::NoGradGuard noGrad;
+      for (auto & parameter : model.fineUpdate->parameters())
+      {
+        parameter.normal_(0.0, 0.05);
+      }
+    }
+    model.metadata.fineUpdateIterations = 3;
+    const auto path = TemporaryFile("fine-" + ToString(storage) + ".pt");
+    SaveModel(model, path);
+    auto loaded = LoadModel(path);
+    ASSERT_TRUE(loaded.fineUpdate);
+    EXPECT_EQ(loaded.metadata.fineUpdateIterations, 3);
+    EXPECT_EQ(loaded.metadata.weightStorage, storage);
+    EXPECT_FALSE(loaded.fineUpdate->is_training());
+    torch::NoGradGuard noGrad;
+    const auto a = torch::randn({ 1, 1, 40, 40 });
+    const auto b = torch::randn({ 1, 1, 40, 40 });
+    const auto flow = torch::randn({ 1, 2, 40, 40 });
+    const auto expected = model.fineUpdate->forward(a, b, flow, 2).back();
+    const auto actual = loaded.fineUpdate->forward(a, b, flow, 2).back();
+    const double tolerance = storage == WeightStorage::Float16 ? 1e-2 : 1e-5;
+    EXPECT_TRUE(torch::allclose(expected, actual, tolerance, tolerance)) << ToString(storage);
+
+    // A copy has a fine update of its own.
+    auto copy = CloneModel(loaded);
+    ASSERT_TRUE(copy.fineUpdate);
+    EXPECT_NE(copy.fineUpdate->parameters()[0].data_ptr(), loaded.fineUpdate->parameters()[0].data_ptr());
+    EXPECT_TRUE(torch::equal(copy.fineUpdate->parameters()[0], loaded.fineUpdate->parameters()[0]));
+  }
+  const auto plain = RandomModel(RAFTVariant::Small);
+  const auto path = TemporaryFile("plain.pt");
+  SaveModel(plain, path);
+  const auto loaded = LoadModel(path);
+  EXPECT_FALSE(loaded.fineUpdate);
+  EXPECT_EQ(loaded.metadata.fineUpdateIterations, 0);
+  Model withFine = CloneModel(loaded);
+  withFine.fineUpdate = FineUpdateBlock();
+  EXPECT_THROW(CopyWeights(loaded, withFine), std::invalid_argument);
+}
+
 TEST(ModelFile, HalfPrecisionStorageHalvesTheFileAndLoadsAsFloat)
 {
   auto model = RandomModel(RAFTVariant::Full);

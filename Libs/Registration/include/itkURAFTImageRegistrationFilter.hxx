@@ -231,7 +231,7 @@ URAFTImageRegistrationFilter<TFixedImage, TMovingImage, TDisplacementField>::Gen
   torch::Tensor flow;
   try
   {
-    m_Settings.Resolve(m_FieldRefiner != nullptr, shorterSide).ApplyTo(*estimator, initialFlow.defined());
+    m_Settings.ApplyTo(*estimator, initialFlow.defined(), m_FieldRefiner != nullptr, shorterSide);
     flow = estimator->Estimate(uraft::ImageToTensor(fixed), uraft::ImageToTensor(moving), initialFlow);
   }
   catch (const std::exception & error)
@@ -261,7 +261,7 @@ URAFTImageRegistrationFilter<TFixedImage, TMovingImage, TDisplacementField>::Gen
     torch::Tensor backward;
     try
     {
-      m_Settings.Resolve(m_FieldRefiner != nullptr, shorterSide).ApplyTo(*estimator, false);
+      m_Settings.ApplyTo(*estimator, false, m_FieldRefiner != nullptr, shorterSide);
       backward = estimator->Estimate(uraft::ImageToTensor(moving), uraft::ImageToTensor(fixed));
       if (m_FieldRefiner)
       {

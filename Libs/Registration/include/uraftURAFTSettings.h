@@ -63,7 +63,13 @@ struct URAFTSettings
   /** Refinement iterations of one registration, started from a neighbour's field or not (0: the model's). */
   unsigned int IterationsFor(bool warmStarted) const;
   /** Gives an estimator the network's settings, resolved (Resolve()), for a registration warm-started or not. */
-  void ApplyTo(FlowEstimator & estimator, bool warmStarted = false) const;
+  void ApplyTo(FlowEstimator & estimator, bool warmStarted = false) const
+  {
+    ApplyTo(estimator, warmStarted, fieldRefinement.method != FieldRefinement::None);
+  }
+  /** The same, resolved as Resolve(refined, shorterSide) does. A model with a fine update runs it when no
+   *  refinement follows, and then makes no automatic residual pass: it does their work at a fraction of the cost. */
+  void ApplyTo(FlowEstimator & estimator, bool warmStarted, bool refined, long shorterSide = 0) const;
   /** One line per setting, automatic ones with the value they resolve to, as ITK's PrintSelf. */
   void Print(std::ostream & os, const std::string & indent) const;
 };

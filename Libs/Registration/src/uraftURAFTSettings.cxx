@@ -48,15 +48,17 @@ URAFTSettings::IterationsFor(bool warmStarted) const
 }
 
 void
-URAFTSettings::ApplyTo(FlowEstimator & estimator, bool warmStarted) const
+URAFTSettings::ApplyTo(FlowEstimator & estimator, bool warmStarted, bool refined, long shorterSide) const
 {
-  const URAFTSettings resolved = Resolve();
+  const URAFTSettings resolved = Resolve(refined, shorterSide);
   estimator.SetIterations(static_cast<int>(IterationsFor(warmStarted)));
   estimator.SetZeroMotionCalibration(zeroMotionCalibration);
   estimator.SetPrecision(precision);
   estimator.SetMemoryBudget(memoryBudget);
   estimator.SetNetworkScale(resolved.networkScale);
-  estimator.SetResidualPasses(resolved.residualPasses);
+  const bool fine = estimator.GetModel().fineUpdate && !refined;
+  estimator.SetFineUpdateIterations(fine ? -1 : 0);
+  estimator.SetResidualPasses(fine && residualPasses == AutomaticResidualPasses ? 0 : resolved.residualPasses);
 }
 
 void

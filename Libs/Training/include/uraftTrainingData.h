@@ -1,6 +1,7 @@
 #ifndef uraftTrainingData_h
 #define uraftTrainingData_h
 
+#include "uraftConfidenceTraining.h"
 #include "uraftImageTypes.h"
 #include "uraftSampleSources.h"
 #include "uraftTrainingSample.h"
@@ -41,6 +42,20 @@ std::vector<TrainingSample> MakeSimulatedValidationSet(const SimulatedPairOption
 
 /** Pairs of frames of recorded sequences (see the tensor overload in uraftSampleSources.h). */
 SampleSource MakeSequencePairSource(const std::vector<ImageSequence> & sequences, const SequencePairOptions & options);
+
+/** Labelled pairs, one a batch, as MakeLabelledPairSource draws them. */
+struct LabelledPairOptions
+{
+  int64_t size = 192;             ///< square pairs, a multiple of 8
+  double simulatedShare = 0.5;    ///< the rest are recorded frames (all simulated when there is no sequence)
+  double maximumSimulatedDisplacement = 3.0; ///< mm: SimulatedPairOptions::maximumDisplacement
+  WarpedPairOptions warped;       ///< how the recorded frames are warped
+};
+
+/** Labelled pairs: simulated pairs for `simulatedShare` of them, and crops of the sequences' frames warped by random
+ *  smooth flows (WarpedPairs) for the rest. The crops may hold as little as a quarter of content, so that echo-free
+ *  water and shadows are in them. */
+SampleSource MakeLabelledPairSource(const std::vector<ImageSequence> & sequences, const LabelledPairOptions & options);
 
 } // namespace uraft
 

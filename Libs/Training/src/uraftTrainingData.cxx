@@ -85,4 +85,32 @@ MakeSequencePairSource(const std::vector<ImageSequence> & sequences, const Seque
   return MakeSequencePairSource(std::move(frameStacks), options);
 }
 
+SampleSource
+MakeLabelledPairSource(const std::vector<ImageSequence> & sequences, const LabelledPairOptions & options)
+{
+  const double share = sequences.empty() ? 1.0 : options.simulatedShare;
+  std::vector<std::pair<SampleSource, double>> sources;
+  if (share > 0.0)
+  {
+    SimulatedPairOptions simulated;
+    simulated.size = options.size;
+    simulated.batchSize = 1;
+    simulated.maximumDisplacement = options.maximumSimulatedDisplacement;
+    sources.emplace_back(MakeSimulatedPairSource(simulated), share);
+  }
+  if (share < 1.0)
+  {
+    SequencePairOptions recorded;
+    recorded.size = options.size;
+    recorded.batchSize = 1;
+    recorded.maximumDownsampling = 3.2; // down to a 616-pixel side shrunk to 192
+    recorded.minimumContent = 0.25;
+    auto frames = MakeSequencePairSource(sequences, recorded);
+    sources.emplace_back(
+      [frames, warped = options.warped](std::mt19937_64 & random) { return WarpedPairs(frames(random).fixed, warped, random); },
+      1.0 - share);
+  }
+  return MixSources(std::move(sources));
+}
+
 } // namespace uraft

@@ -204,7 +204,7 @@
     <integer>
       <name>residualPasses</name>
       <label>Residual passes</label>
-      <description><![CDATA[uraft: passes of the network on what its field leaves: the moving image is warped by the field so far, and the network, seeing both images at twice their resolution, registers the rest, which is composed with the field. -1 (the default) is two with --fieldRefinement none and none with a refinement: the passes make the network's own field more accurate, at one network run each, where no refinement follows.]]></description>
+      <description><![CDATA[uraft: passes of the network on what its field leaves: the moving image is warped by the field so far, and the network, seeing both images at twice their resolution, registers the rest, which is composed with the field. -1 (the default) is two with --fieldRefinement none and none with a refinement: the passes make the network's own field more accurate, at one network run each, where no refinement follows. A model with a fine update runs it instead, at a fraction of their cost.]]></description>
       <longflag>residualPasses</longflag>
       <default>-1</default>
       <constraints>

@@ -19,38 +19,22 @@ namespace
 
 using namespace uraft;
 
-/** Labelled pairs, one a batch, from the simulator and from the arguments' recordings warped by known flows. */
+/** Labelled pairs from the simulator and from the arguments' recordings warped by known flows. */
 SampleSource
 LabelledPairs(const cli::Arguments & a)
 {
-  const double simulatedShare = a.HasValue("trainingSequences") ? a.GetDouble("simulatedFraction") : 1.0;
-  std::vector<std::pair<SampleSource, double>> sources;
-  if (simulatedShare > 0.0)
+  std::vector<ImageSequence> sequences;
+  if (a.HasValue("trainingSequences"))
   {
-    SimulatedPairOptions simulated;
-    simulated.size = a.GetInt("cropSize");
-    simulated.batchSize = 1;
-    sources.emplace_back(MakeSimulatedPairSource(simulated), simulatedShare);
-  }
-  if (simulatedShare < 1.0)
-  {
-    std::vector<ImageSequence> sequences;
     for (const auto & path : a.GetStringVector("trainingSequences"))
     {
       sequences.push_back(ReadSequence(path, 0.0, 2));
     }
-    SequencePairOptions recorded;
-    recorded.size = a.GetInt("cropSize");
-    recorded.batchSize = 1;
-    recorded.maximumDownsampling = 3.2; // down to a 616-pixel side shrunk to 192
-    // Echo-free water and shadows, where a registration has nothing to go by, are what a confidence must see.
-    recorded.minimumContent = 0.25;
-    auto frames = MakeSequencePairSource(sequences, recorded);
-    sources.emplace_back(
-      [frames](std::mt19937_64 & random) { return WarpedPairs(frames(random).fixed, WarpedPairOptions{}, random); },
-      1.0 - simulatedShare);
   }
-  return MixSources(std::move(sources));
+  LabelledPairOptions options;
+  options.size = a.GetInt("cropSize");
+  options.simulatedShare = a.GetDouble("simulatedFraction");
+  return MakeLabelledPairSource(sequences, options);
 }
 
 ConfidencePool

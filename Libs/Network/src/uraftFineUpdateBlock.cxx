@@ -1,0 +1,52 @@
+#include "uraftFineUpdateBlock.h"
+
+#include "uraftImagePreprocessing.h"
+#include "uraftSpatialTransformer.h"
+
+namespace uraft
+{
+
+namespace F = torch::nn::functional;
+namespace nn = torch::nn;
+
+FineUpdateBlockImpl::FineUpdateBlockImpl()
+{
+  const auto dilated = [](int64_t in, int64_t out, int64_t dilation) {
+    return nn::Conv2d(nn::Conv2dOptions(in, out, 3).padding(dilation).dilation(dilation));
+  };
+  auto correction = nn::Conv2d(nn::Conv2dOptions(Width, 2 * BlockSize * BlockSize, 1));
+  {
+    torch::NoGradGuard noGrad;
+    correction->weight.zero_();
+    correction->bias.zero_();
+  }
+  m_Layers = register_module(
+    "layers", nn::Sequential(dilated(3 * BlockSize * BlockSize, Width, 1), nn::ReLU(), dilated(Width, Width, 2), nn::ReLU(),
+                             dilated(Width, Width, 4), nn::ReLU(), dilated(Width, Width, 8), nn::ReLU(),
+                             dilated(Width, Width, 1), nn::ReLU(), correction));
+}
+
+std::vector<torch::Tensor>
+FineUpdateBlockImpl::forward(const torch::Tensor & fixed, const torch::Tensor & moving, const torch::Tensor & flow,
+                             int iterations)
+{
+  TORCH_CHECK(fixed.dim() == 4 && fixed.size(1) == 1 && moving.sizes() == fixed.sizes() && flow.dim() == 4 &&
+                flow.size(1) == 2 && flow.size(0) == fixed.size(0) && flow.size(2) == fixed.size(2) &&
+                flow.size(3) == fixed.size(3),
+              "the fine update needs images (N, 1, H, W) and a flow (N, 2, H, W) of one size");
+  Padding padding;
+  const auto paddedFixed = PadToMultiple(fixed, BlockSize, padding);
+  const auto paddedMoving = PadToMultiple(moving, BlockSize, padding);
+  auto current = PadToMultiple(flow, BlockSize, padding);
+  std::vector<torch::Tensor> flows;
+  for (int iteration = 0; iteration < iterations; ++iteration)
+  {
+    const auto warped = WarpImage(paddedMoving, current);
+    const auto blocks = F::pixel_unshuffle(torch::cat({ paddedFixed, warped, paddedFixed - warped }, 1), BlockSize);
+    current = current + F::pixel_shuffle(m_Layers->forward(blocks), BlockSize);
+    flows.push_back(Unpad(current, padding));
+  }
+  return flows;
+}
+
+} // namespace uraft
