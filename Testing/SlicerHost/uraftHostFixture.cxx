@@ -61,6 +61,14 @@ const std::map<std::string, std::map<std::string, std::string>> & ModuleSettings
         { "dataset", "" } } },
     { "URAFTTrainConfidence",
       { { "pairs", "2" }, { "validationPairs", "1" }, { "cropSize", "64" }, { "steps", "2" }, { "batchSize", "1" } } },
+    { "URAFTTrainFineUpdate",
+      { { "pairs", "2" },
+        { "validationPairs", "1" },
+        { "pairSize", "40" },
+        { "cropSize", "32" },
+        { "fineIterations", "1" },
+        { "steps", "2" },
+        { "batchSize", "1" } } },
     // An empty value leaves the parameter out: the adapted network's file needs the network.
     { "RespiratoryMotionCompensation", { { "registrationMethod", "demons" }, { "iterations", "5" }, { "outputModel", "" } } },
     // One short simulated dataset: the defaults are a full benchmark run (minutes in a release build, more than

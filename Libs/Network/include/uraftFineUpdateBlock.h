@@ -12,8 +12,7 @@ namespace uraft
  *  warps the moving image by the current flow and predicts a correction from the fixed image, the warped one and
  *  their difference, as one step of a learned Lucas-Kanade would; the network's grid is too coarse for the
  *  sub-pixel motion of speckle. It sees 4 x 4 blocks of pixels as channels (pixel unshuffle), through dilated
- *  convolutions that reach about 66 pixels. Its last layer starts at zero, so an untrained block leaves the flow as
- *  it is. */
+ *  convolutions that reach about 66 pixels. */
 class FineUpdateBlockImpl : public torch::nn::Module
 {
 public:

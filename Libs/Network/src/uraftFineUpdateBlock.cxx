@@ -14,12 +14,9 @@ FineUpdateBlockImpl::FineUpdateBlockImpl()
   const auto dilated = [](int64_t in, int64_t out, int64_t dilation) {
     return nn::Conv2d(nn::Conv2dOptions(in, out, 3).padding(dilation).dilation(dilation));
   };
+  // Not started at zero: a zero last layer passes no gradient to the others, and such a run learned less
+  // (Docs/Notebook.md, 2026-12-24).
   auto correction = nn::Conv2d(nn::Conv2dOptions(Width, 2 * BlockSize * BlockSize, 1));
-  {
-    torch::NoGradGuard noGrad;
-    correction->weight.zero_();
-    correction->bias.zero_();
-  }
   m_Layers = register_module(
     "layers", nn::Sequential(dilated(3 * BlockSize * BlockSize, Width, 1), nn::ReLU(), dilated(Width, Width, 2), nn::ReLU(),
                              dilated(Width, Width, 4), nn::ReLU(), dilated(Width, Width, 8), nn::ReLU(),

@@ -4,10 +4,15 @@
 
 using namespace uraft;
 
-TEST(FineUpdateBlock, AnUntrainedBlockLeavesTheFlowAsItIs)
+TEST(FineUpdateBlock, ItCorrectsTheFlowOfAnyImageSizeAndAZeroCorrectionLeavesItAsItIs)
 {
   torch::manual_seed(3);
   FineUpdateBlock block;
+  {
+    torch::NoGradGuard noGrad;
+    block->named_parameters()["layers.10.weight"].zero_();
+    block->named_parameters()["layers.10.bias"].zero_();
+  }
   const auto fixed = torch::randn({ 2, 1, 37, 50 });
   const auto moving = torch::randn({ 2, 1, 37, 50 });
   const auto flow = torch::randn({ 2, 2, 37, 50 });

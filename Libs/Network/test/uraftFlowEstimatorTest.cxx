@@ -110,6 +110,7 @@ TEST(FlowEstimator, AModelsFineUpdateCorrectsEveryEstimateUnlessItIsTurnedOff)
   model.metadata.fineUpdateIterations = 2;
   {
     torch::NoGradGuard noGrad;
+    model.fineUpdate->named_parameters()["layers.10.weight"].zero_();
     auto bias = model.fineUpdate->named_parameters()["layers.10.bias"];
     const auto blocks = FineUpdateBlockImpl::BlockSize * FineUpdateBlockImpl::BlockSize;
     bias.slice(0, 0, blocks).fill_(0.25);

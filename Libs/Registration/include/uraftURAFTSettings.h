@@ -47,7 +47,7 @@ struct URAFTSettings
   double networkScale = AutomaticNetworkScale;
   /** Passes of the network over what its own field leaves (FlowEstimator::SetResidualPasses); they recover the
    *  detail of the 1/8-resolution grid when no refinement follows. AutomaticResidualPasses: two for the network
-   *  alone, none before a refinement. */
+   *  alone (none when the model has a fine update, see ApplyTo), none before a refinement. */
   int residualPasses = AutomaticResidualPasses;
   /** The full-resolution refinement of the network's field (None: the network's own field). */
   FieldRefinementParameters fieldRefinement;

@@ -43,12 +43,25 @@ std::vector<TrainingSample> MakeSimulatedValidationSet(const SimulatedPairOption
 /** Pairs of frames of recorded sequences (see the tensor overload in uraftSampleSources.h). */
 SampleSource MakeSequencePairSource(const std::vector<ImageSequence> & sequences, const SequencePairOptions & options);
 
+/** Simulated free breathing (SimulateRespiratoryUltrasound), every frame paired with the first one. */
+struct BreathingPairOptions
+{
+  int64_t size = 256;     ///< square frames, a multiple of 8
+  double spacing = 0.2;   ///< mm
+  unsigned frames = 40;
+  double frameRate = 8.0; ///< frames per second
+  double outOfPlane = 0.1;
+};
+
+/** The frames - 1 labelled pairs (batches of one) of one simulated sequence: lung for an even seed, liver for an odd
+ *  one; the fixed image is the first frame. Deterministic. */
+std::vector<TrainingSample> SimulateBreathingPairs(const BreathingPairOptions & options, std::uint64_t seed);
+
 /** Labelled pairs, one a batch, as MakeLabelledPairSource draws them. */
 struct LabelledPairOptions
 {
   int64_t size = 192;             ///< square pairs, a multiple of 8
   double simulatedShare = 0.5;    ///< the rest are recorded frames (all simulated when there is no sequence)
-  double maximumSimulatedDisplacement = 3.0; ///< mm: SimulatedPairOptions::maximumDisplacement
   WarpedPairOptions warped;       ///< how the recorded frames are warped
 };
 

@@ -1,5 +1,6 @@
 #include "uraftTrainingData.h"
 
+#include "uraftRespiratorySimulation.h"
 #include "uraftTensorImageBridge.h"
 #include "uraftUltrasoundSimulator.h"
 
@@ -95,7 +96,6 @@ MakeLabelledPairSource(const std::vector<ImageSequence> & sequences, const Label
     SimulatedPairOptions simulated;
     simulated.size = options.size;
     simulated.batchSize = 1;
-    simulated.maximumDisplacement = options.maximumSimulatedDisplacement;
     sources.emplace_back(MakeSimulatedPairSource(simulated), share);
   }
   if (share < 1.0)
@@ -111,6 +111,30 @@ MakeLabelledPairSource(const std::vector<ImageSequence> & sequences, const Label
       1.0 - share);
   }
   return MixSources(std::move(sources));
+}
+
+std::vector<TrainingSample>
+SimulateBreathingPairs(const BreathingPairOptions & options, std::uint64_t seed)
+{
+  RespiratorySimulationParameters parameters;
+  parameters.width = static_cast<unsigned>(options.size);
+  parameters.height = static_cast<unsigned>(options.size);
+  parameters.spacing = options.spacing;
+  parameters.tissue = seed % 2 == 0 ? Tissue::Lung : Tissue::Liver;
+  parameters.numberOfFrames = std::max(2U, options.frames);
+  parameters.frameRate = options.frameRate;
+  parameters.outOfPlane = options.outOfPlane;
+  parameters.seed = seed;
+  const auto simulation = SimulateRespiratoryUltrasound(parameters);
+  const auto & frames = simulation.sequence.frames;
+  const auto fixed = ImageToTensor(frames.front()).to(torch::kFloat).unsqueeze(0).unsqueeze(0);
+  std::vector<TrainingSample> pairs;
+  for (size_t i = 1; i < frames.size(); ++i)
+  {
+    pairs.push_back({ fixed, ImageToTensor(frames[i]).to(torch::kFloat).unsqueeze(0).unsqueeze(0),
+                      DisplacementFieldToFlow(simulation.groundTruth.fields[i]).to(torch::kFloat).unsqueeze(0) });
+  }
+  return pairs;
 }
 
 } // namespace uraft

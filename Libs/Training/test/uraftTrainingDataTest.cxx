@@ -88,6 +88,36 @@ TEST(SequencePairs, CropFramesInsideTheImagedArea)
   EXPECT_THROW(MakeSequencePairSource(std::vector<ImageSequence>{}, options), std::invalid_argument);
 }
 
+TEST(BreathingPairs, PairEveryFrameWithTheFirstByItsTrueFlowDeterministically)
+{
+  BreathingPairOptions options;
+  options.size = 64;
+  options.frames = 10;
+  const auto pairs = SimulateBreathingPairs(options, 12);
+  ASSERT_EQ(pairs.size(), 9U);
+  const TrainingSample * largest = &pairs.front();
+  for (const auto & pair : pairs)
+  {
+    EXPECT_EQ(pair.fixed.sizes(), (std::vector<int64_t>{ 1, 1, 64, 64 }));
+    EXPECT_EQ(pair.trueFlow.sizes(), (std::vector<int64_t>{ 1, 2, 64, 64 }));
+    EXPECT_TRUE(torch::equal(pair.fixed, pairs.front().fixed));
+    if (pair.trueFlow.abs().mean().item<double>() > largest->trueFlow.abs().mean().item<double>())
+    {
+      largest = &pair;
+    }
+  }
+  // The true flow warps the most moved frame closer to the first one than it is.
+  const auto interior = [](const torch::Tensor & image) { return image.slice(2, 8, 56).slice(3, 8, 56); };
+  const double before = (interior(largest->moving) - interior(largest->fixed)).abs().mean().item<double>();
+  const double after =
+    (interior(WarpImage(largest->moving, largest->trueFlow)) - interior(largest->fixed)).abs().mean().item<double>();
+  EXPECT_GT(largest->trueFlow.abs().max().item<double>(), 0.5);
+  EXPECT_LT(after, before);
+  const auto again = SimulateBreathingPairs(options, 12);
+  EXPECT_TRUE(torch::equal(again.back().moving, pairs.back().moving));
+  EXPECT_FALSE(torch::equal(SimulateBreathingPairs(options, 13).front().fixed, pairs.front().fixed));
+}
+
 TEST(MixSources, DrawsFromEverySourceByWeight)
 {
   int first = 0, second = 0;

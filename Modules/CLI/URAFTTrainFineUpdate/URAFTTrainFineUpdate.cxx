@@ -10,6 +10,8 @@
 #include "uraftSequenceIO.h"
 #include "uraftTrainingData.h"
 
+#include <algorithm>
+#include <cmath>
 #include <iostream>
 #include <sstream>
 
@@ -18,15 +20,33 @@ namespace
 
 using namespace uraft;
 
+/** `count` labelled pairs registered by `estimator`: a simulated breathing sequence's pairs for `simulatedShare` of
+ *  them (each sequence drawn from the next seed), recorded frames warped by known flows for the rest. */
 FineUpdatePool
-RegisterPairs(const SampleSource & pairs, FlowEstimator & estimator, int count, std::mt19937_64 & random,
+RegisterPairs(FlowEstimator & estimator, int count, double simulatedShare, const BreathingPairOptions & breathingOptions,
+              const SampleSource & recorded, std::uint64_t & nextSeed, std::mt19937_64 & random,
               const std::string & label)
 {
   cli::ProgressBar bar(label, count, std::cerr);
   std::vector<FineUpdatePool> pools;
+  const int simulated = static_cast<int>(std::lround(simulatedShare * count));
+  std::vector<TrainingSample> breathing;
   for (int i = 0; i < count; ++i)
   {
-    pools.push_back(RegisterForFineUpdate(estimator, pairs(random)));
+    if (i < simulated)
+    {
+      if (breathing.empty())
+      {
+        breathing = SimulateBreathingPairs(breathingOptions, nextSeed++);
+        std::reverse(breathing.begin(), breathing.end());
+      }
+      pools.push_back(RegisterForFineUpdate(estimator, breathing.back()));
+      breathing.pop_back();
+    }
+    else
+    {
+      pools.push_back(RegisterForFineUpdate(estimator, recorded(random)));
+    }
     bar.Update(i + 1);
   }
   bar.Finish();
@@ -63,14 +83,24 @@ DoIt(cli::Arguments & a)
   torch::manual_seed(a.GetInt("seed"));
   // The pairs are registered as the network alone registers: full resolution, its calibration, no residual pass.
   FlowEstimator estimator(model);
-  LabelledPairOptions labelled;
-  labelled.size = a.GetInt("pairSize");
-  labelled.simulatedShare = a.GetDouble("simulatedFraction");
-  labelled.maximumSimulatedDisplacement = a.GetDouble("maximumSimulatedDisplacement");
-  labelled.warped.maximumAmplitude = a.GetDouble("maximumWarp");
-  const SampleSource pairs = MakeLabelledPairSource(sequences, labelled);
-  const FineUpdatePool training = RegisterPairs(pairs, estimator, a.GetInt("pairs"), random, "registering");
-  const FineUpdatePool validation = RegisterPairs(pairs, estimator, a.GetInt("validationPairs"), random, "validation");
+  const double simulatedShare = sequences.empty() ? 1.0 : a.GetDouble("simulatedFraction");
+  BreathingPairOptions breathing;
+  breathing.size = a.GetInt("pairSize");
+  SampleSource recorded;
+  if (!sequences.empty())
+  {
+    LabelledPairOptions labelled;
+    labelled.size = breathing.size;
+    labelled.simulatedShare = 0.0;
+    labelled.warped.maximumAmplitude = a.GetDouble("maximumWarp");
+    labelled.warped.lattice = a.GetInt("warpLattice");
+    recorded = MakeLabelledPairSource(sequences, labelled);
+  }
+  std::uint64_t seed = FirstTrainingSeed + static_cast<std::uint64_t>(a.GetInt("seed")) * 100000;
+  const FineUpdatePool training =
+    RegisterPairs(estimator, a.GetInt("pairs"), simulatedShare, breathing, recorded, seed, random, "registering");
+  const FineUpdatePool validation =
+    RegisterPairs(estimator, a.GetInt("validationPairs"), simulatedShare, breathing, recorded, seed, random, "validation");
 
   FineUpdateTrainingOptions options;
   options.steps = a.GetInt("steps");
@@ -91,8 +121,9 @@ DoIt(cli::Arguments & a)
 
   std::ostringstream description;
   description << model.metadata.trainingData << "; fine update: " << a.GetInt("pairs") << " pairs of "
-              << a.GetInt("pairSize") << " px (simulated share "
-              << (sequences.empty() ? 1.0 : a.GetDouble("simulatedFraction")) << ")";
+              << breathing.size << " px (simulated breathing share " << simulatedShare
+              << ", recorded frames warped up to " << a.GetDouble("maximumWarp") << " px on a " << a.GetInt("warpLattice")
+              << "-node lattice)";
   for (const auto & path : sequences.empty() ? std::vector<std::string>{} : a.GetStringVector("trainingSequences"))
   {
     description << "; " << std::filesystem::path(path).filename().string();

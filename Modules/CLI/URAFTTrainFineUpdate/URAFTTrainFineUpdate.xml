@@ -2,7 +2,7 @@
 <executable>
   <category>Registration.U-RAFT</category>
   <title>U-RAFT Fine Update Training</title>
-  <description><![CDATA[Gives a U-RAFT model its fine update, a learned correction of the network's field at the images' own resolution: pairs with a known answer (simulated pairs, and recorded frames warped by random smooth flows) are registered by the network, and the fine update learns what the field misses, by RAFT's sequence loss against the truth.]]></description>
+  <description><![CDATA[Gives a U-RAFT model its fine update, a learned correction of the network's field at the images' own resolution: pairs with a known answer (simulated breathing sequences, and recorded frames warped by random smooth flows) are registered by the network, and the fine update learns what the field misses, by RAFT's sequence loss against the truth.]]></description>
   <version>0.1.0</version>
   <documentation-url>https://github.com/uraft/uraft/blob/main/Docs/Training.md</documentation-url>
   <license>BSD-3-Clause</license>
@@ -36,17 +36,9 @@
       <name>simulatedFraction</name>
       <label>Simulated share</label>
       <longflag>simulatedFraction</longflag>
-      <description><![CDATA[Share of simulated pairs (1 when no sequence is given)]]></description>
+      <description><![CDATA[Share of pairs from simulated breathing at 0.2 mm (1 when no sequence is given)]]></description>
       <default>0.5</default>
       <constraints><minimum>0</minimum><maximum>1</maximum></constraints>
-    </double>
-    <double>
-      <name>maximumSimulatedDisplacement</name>
-      <label>Largest simulated motion (mm)</label>
-      <longflag>maximumSimulatedDisplacement</longflag>
-      <description><![CDATA[Upper bound of a simulated pair's peak displacement, mm]]></description>
-      <default>1.0</default>
-      <constraints><minimum>0.05</minimum></constraints>
     </double>
     <double>
       <name>maximumWarp</name>
@@ -76,9 +68,17 @@
       <name>pairSize</name>
       <label>Pair size</label>
       <longflag>pairSize</longflag>
-      <description><![CDATA[Square pairs, pixels (a multiple of 8)]]></description>
+      <description><![CDATA[Square pairs, pixels (a multiple of 8): the simulated frames, and the crops of recorded frames]]></description>
       <default>256</default>
       <constraints><minimum>32</minimum></constraints>
+    </integer>
+    <integer>
+      <name>warpLattice</name>
+      <label>Warp lattice</label>
+      <longflag>warpLattice</longflag>
+      <description><![CDATA[Nodes per side of the random warps of recorded frames; more nodes, finer motion]]></description>
+      <default>6</default>
+      <constraints><minimum>2</minimum><maximum>32</maximum></constraints>
     </integer>
     <integer>
       <name>cropSize</name>
