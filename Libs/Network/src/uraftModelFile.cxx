@@ -210,6 +210,7 @@ LoadModel(const std::filesystem::path & path)
     throw std::runtime_error(path.string() + " is not a U-RAFT model file (unreadable or truncated archive)");
   }
   Model model;
+  bool hasFineUpdate = false;
   try
   {
     if (ReadString(archive, FormatKey) != FormatName)
@@ -233,7 +234,8 @@ LoadModel(const std::filesystem::path & path)
     {
       model.metadata.weightStorage = ParseWeightStorage(ReadString(archive, "uraft.weight_storage"));
     }
-    if (version >= FormatVersion)
+    hasFineUpdate = version >= FormatVersion;
+    if (hasFineUpdate)
     {
       model.metadata.fineUpdateIterations = static_cast<int>(ReadNumber(archive, "uraft.fine_update_iterations"));
     }
@@ -261,7 +263,7 @@ LoadModel(const std::filesystem::path & path)
   try
   {
     load(*model.network, "uraft.weights");
-    if (model.metadata.fineUpdateIterations > 0)
+    if (hasFineUpdate)
     {
       model.fineUpdate = FineUpdateBlock();
       load(*model.fineUpdate, "uraft.fine_update");

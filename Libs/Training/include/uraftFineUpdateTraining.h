@@ -20,7 +20,7 @@ struct FineUpdatePool
   torch::Tensor trueFlow; ///< (N, 2, H, W)
 };
 
-/** Each pair of a labelled batch registered by `estimator` (its fine update, if any, left out). */
+/** Each pair of a labelled batch registered by `estimator`, whose fine update, if any, this turns off (0 iterations). */
 FineUpdatePool RegisterForFineUpdate(FlowEstimator & estimator, const TrainingSample & labelled);
 
 /** Concatenates pools of one image size along the batch axis. */
