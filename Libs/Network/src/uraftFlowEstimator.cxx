@@ -99,28 +99,22 @@ FlowEstimator::FlowEstimator(Model model, torch::Device device)
   : m_Model(std::move(model))
   , m_Device(device)
 {
-  // Only what is needed: the network may be shared with estimators computing in other threads.
-  const auto parameters = m_Model.network->parameters();
-  if (std::any_of(parameters.begin(), parameters.end(), [this](const torch::Tensor & p) { return p.device() != m_Device; }))
-  {
-    m_Model.network->to(m_Device);
-  }
-  if (m_Model.network->is_training())
-  {
-    m_Model.network->eval();
-  }
+  // Only what is needed: the modules may be shared with estimators computing in other threads.
+  const auto prepare = [this](torch::nn::Module & module) {
+    const auto parameters = module.parameters();
+    if (std::any_of(parameters.begin(), parameters.end(), [this](const torch::Tensor & p) { return p.device() != m_Device; }))
+    {
+      module.to(m_Device);
+    }
+    if (module.is_training())
+    {
+      module.eval();
+    }
+  };
+  prepare(*m_Model.network);
   if (m_Model.fineUpdate)
   {
-    const auto fineParameters = m_Model.fineUpdate->parameters();
-    if (std::any_of(fineParameters.begin(), fineParameters.end(),
-                    [this](const torch::Tensor & p) { return p.device() != m_Device; }))
-    {
-      m_Model.fineUpdate->to(m_Device);
-    }
-    if (m_Model.fineUpdate->is_training())
-    {
-      m_Model.fineUpdate->eval();
-    }
+    prepare(*m_Model.fineUpdate);
   }
 }
 

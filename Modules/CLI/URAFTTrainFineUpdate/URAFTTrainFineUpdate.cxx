@@ -10,7 +10,6 @@
 #include "uraftSequenceIO.h"
 #include "uraftTrainingData.h"
 
-#include <algorithm>
 #include <cmath>
 #include <iostream>
 #include <sstream>
@@ -31,17 +30,17 @@ RegisterPairs(FlowEstimator & estimator, int count, double simulatedShare, const
   std::vector<FineUpdatePool> pools;
   const int simulated = static_cast<int>(std::lround(simulatedShare * count));
   std::vector<TrainingSample> breathing;
+  size_t next = 0; // the next unregistered pair of `breathing`
   for (int i = 0; i < count; ++i)
   {
     if (i < simulated)
     {
-      if (breathing.empty())
+      if (next == breathing.size())
       {
         breathing = SimulateBreathingPairs(breathingOptions, nextSeed++);
-        std::reverse(breathing.begin(), breathing.end());
+        next = 0;
       }
-      pools.push_back(RegisterForFineUpdate(estimator, breathing.back()));
-      breathing.pop_back();
+      pools.push_back(RegisterForFineUpdate(estimator, breathing[next++]));
     }
     else
     {
