@@ -2,7 +2,8 @@
 add_library(URAFTSimulation STATIC
   src/uraftTissuePhantom.cxx
   src/uraftUltrasoundSimulator.cxx
-  src/uraftRespiratorySimulation.cxx)
+  src/uraftRespiratorySimulation.cxx
+  src/uraftKnownMotionPair.cxx)
 target_include_directories(URAFTSimulation
   PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
   PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
@@ -14,5 +15,6 @@ if(BUILD_TESTING)
     SOURCES
       test/uraftUltrasoundSimulatorTest.cxx
       test/uraftRespiratorySimulationTest.cxx
+      test/uraftKnownMotionPairTest.cxx
     LIBRARIES URAFTSimulation URAFTCommon)
 endif()

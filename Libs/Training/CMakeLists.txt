@@ -58,7 +58,7 @@ add_library(URAFTTrainingData STATIC
   src/uraftTrainingData.cxx
   src/uraftSequenceAdaptation.cxx
   src/uraftConfidenceRegistrations.cxx)
-target_link_libraries(URAFTTrainingData PUBLIC URAFTTraining URAFTCommon PRIVATE URAFTSimulation URAFTRegistrationLib)
+target_link_libraries(URAFTTrainingData PUBLIC URAFTTraining URAFTCommon URAFTSimulation PRIVATE URAFTRegistrationLib)
 uraft_target_warnings(URAFTTrainingData)
 
 if(BUILD_TESTING)

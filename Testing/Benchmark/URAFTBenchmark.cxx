@@ -437,7 +437,7 @@ RunBenchmark(cli::Arguments & a)
     RecordingSettings recording;
     recording.size = static_cast<unsigned>(a.GetInt("recordingSize"));
     recording.frames = static_cast<unsigned>(a.GetInt("recordingFrames"));
-    recording.maximumDisplacement = a.GetDouble("recordingDisplacement");
+    recording.motion.maximumDisplacement = a.GetDouble("recordingDisplacement");
     for (size_t i = 0; i < files.size(); ++i)
     {
       const auto start = Clock::now();

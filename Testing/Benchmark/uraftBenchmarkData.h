@@ -2,6 +2,7 @@
 #define uraftBenchmarkData_h
 
 #include "uraftImageTypes.h"
+#include "uraftKnownMotionPair.h"
 #include "uraftMetricRegion.h"
 
 #include <cstdint>
@@ -12,13 +13,8 @@
 namespace uraft::benchmark
 {
 
-/** One registration with its exact answer: fixed(x) ~ moving(x + truth(x)), truth on the fixed grid in mm. */
-struct RegistrationPair
-{
-  ImageType::Pointer fixed;
-  ImageType::Pointer moving;
-  DisplacementFieldType::Pointer truth;
-};
+/** One registration with its exact answer. */
+using RegistrationPair = KnownMotionPair;
 
 /** Pairs registered by every method, with what the metrics need. */
 struct Dataset
@@ -52,10 +48,7 @@ struct RecordingSettings
 {
   unsigned size = 256;               ///< pixels of the longer side after cropping and downsampling
   unsigned frames = 8;               ///< frames taken (evenly spread over the recording)
-  double maximumDisplacement = 6.0;  ///< pixels: largest magnitude of the known field
-  double correlationLength = 48.0;   ///< pixels: smoothness of the known field
-  double speckleDecorrelation = 0.2; ///< standard deviation of the multiplicative noise on the moving image
-  double gain = 1.15;                ///< gain change of the moving image
+  KnownMotionOptions motion;        ///< how each frame becomes a pair
 };
 
 /** A PLUS recording's frames cropped to the imaged area and downsampled; each frame, warped by a known

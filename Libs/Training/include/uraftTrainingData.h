@@ -3,6 +3,7 @@
 
 #include "uraftConfidenceTraining.h"
 #include "uraftImageTypes.h"
+#include "uraftKnownMotionPair.h"
 #include "uraftSampleSources.h"
 #include "uraftTrainingSample.h"
 
@@ -56,6 +57,19 @@ struct BreathingPairOptions
 /** The frames - 1 labelled pairs (batches of one) of one simulated sequence: lung for an even seed, liver for an odd
  *  one; the fixed image is the first frame. Deterministic. */
 std::vector<TrainingSample> SimulateBreathingPairs(const BreathingPairOptions & options, std::uint64_t seed);
+
+/** Recorded frames made into pairs as URAFTBenchmark makes them (MakeKnownMotionPair), one a batch. */
+struct KnownMotionPairOptions
+{
+  int64_t size = 256;        ///< square pairs, a multiple of 8
+  KnownMotionOptions motion; ///< in pixels of the pairs
+};
+
+/** Each draw: a random frame of a random sequence, the square about the sequence's imaged area shrunk to `size`
+ *  pixels (the whole area seen, as at inference), warped by a new known field. Throws std::invalid_argument without
+ *  frames. */
+SampleSource MakeKnownMotionPairSource(const std::vector<ImageSequence> & sequences,
+                                       const KnownMotionPairOptions & options);
 
 /** Labelled pairs, one a batch, as MakeLabelledPairSource draws them. */
 struct LabelledPairOptions

@@ -113,6 +113,44 @@ MakeLabelledPairSource(const std::vector<ImageSequence> & sequences, const Label
   return MixSources(std::move(sources));
 }
 
+SampleSource
+MakeKnownMotionPairSource(const std::vector<ImageSequence> & sequences, const KnownMotionPairOptions & options)
+{
+  struct Recording
+  {
+    std::vector<ImageType::Pointer> frames;
+    itk::ImageRegion<2> square;
+  };
+  auto recordings = std::make_shared<std::vector<Recording>>();
+  for (const auto & sequence : sequences)
+  {
+    if (!sequence.frames.empty())
+    {
+      const auto square = SquareAround(ImagedArea(sequence.frames));
+      if (square.GetSize(0) < static_cast<itk::SizeValueType>(options.size))
+      {
+        throw std::invalid_argument("a sequence's imaged area (" + std::to_string(square.GetSize(0)) +
+                                    " px) is smaller than the known-motion pairs (" + std::to_string(options.size) + " px)");
+      }
+      recordings->push_back({ sequence.frames, square });
+    }
+  }
+  if (recordings->empty())
+  {
+    throw std::invalid_argument("known-motion pairs need recorded frames");
+  }
+  return [recordings, options](std::mt19937_64 & random) {
+    const auto & recording = (*recordings)[UniformIndex(random, static_cast<int64_t>(recordings->size()))];
+    const auto & frame = recording.frames[UniformIndex(random, static_cast<int64_t>(recording.frames.size()))];
+    const auto pair = MakeKnownMotionPair(CropAndDownsample(frame, recording.square, static_cast<unsigned>(options.size)),
+                                          options.motion, FirstTrainingSeed | (random() >> 24));
+    const auto image = [&](const ImageType * i) {
+      return ImageToTensor(i).to(torch::kFloat).view({ 1, 1, options.size, options.size });
+    };
+    return TrainingSample{ image(pair.fixed), image(pair.moving), DisplacementFieldToFlow(pair.truth).to(torch::kFloat).unsqueeze(0) };
+  };
+}
+
 std::vector<TrainingSample>
 SimulateBreathingPairs(const BreathingPairOptions & options, std::uint64_t seed)
 {

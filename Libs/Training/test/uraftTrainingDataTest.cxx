@@ -3,6 +3,8 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
+
 using namespace uraft;
 
 namespace
@@ -86,6 +88,52 @@ TEST(SequencePairs, CropFramesInsideTheImagedArea)
   EXPECT_FALSE(batch.trueFlow.defined());
   EXPECT_GT((batch.fixed > 2.0).to(torch::kFloat).mean().item<double>(), 0.8);
   EXPECT_THROW(MakeSequencePairSource(std::vector<ImageSequence>{}, options), std::invalid_argument);
+}
+
+TEST(KnownMotionPairs, ShrinkTheWholeImagedAreaAndWarpItByTheTrueFlow)
+{
+  ImageSequence sequence;
+  for (int t = 0; t < 3; ++t)
+  {
+    auto frame = ImageType::New();
+    frame->SetRegions(ImageType::SizeType{ { 200, 150 } });
+    frame->Allocate();
+    frame->FillBuffer(0.0f);
+    for (unsigned y = 0; y < 150; ++y)
+    {
+      for (unsigned x = 40; x < 160; ++x)
+      {
+        frame->SetPixel({ { x, y } }, 80.0f + 60.0f * static_cast<float>(std::sin(0.2 * x + t) * std::cos(0.15 * y)));
+      }
+    }
+    sequence.frames.push_back(frame);
+    sequence.timestamps.push_back(0.1 * t);
+  }
+  KnownMotionPairOptions options;
+  options.size = 64;
+  options.motion.maximumDisplacement = 3.0;
+  options.motion.correlationLength = 16.0;
+  options.motion.speckleDecorrelation = 0.0;
+  options.motion.gain = 1.0;
+  const auto source = MakeKnownMotionPairSource({ sequence }, options);
+  std::mt19937_64 random(4);
+  const auto pair = source(random);
+  EXPECT_EQ(pair.fixed.sizes(), (std::vector<int64_t>{ 1, 1, 64, 64 }));
+  EXPECT_EQ(pair.trueFlow.sizes(), (std::vector<int64_t>{ 1, 2, 64, 64 }));
+  EXPECT_NEAR(pair.trueFlow.pow(2).sum(1).sqrt().max().item<double>(), 3.0, 0.15);
+  // The 150 x 120 area squared to 150 px: the content's columns keep their share of the pair.
+  EXPECT_NEAR((pair.moving > 2.0).to(torch::kFloat).mean().item<double>(), 120.0 / 150.0, 0.05);
+  // Without speckle or gain, the true flow warps the moving image onto the fixed one.
+  const auto interior = [](const torch::Tensor & image) { return image.slice(2, 8, 56).slice(3, 16, 48); };
+  const double before = (interior(pair.moving) - interior(pair.fixed)).abs().mean().item<double>();
+  const double after =
+    (interior(WarpImage(pair.moving, pair.trueFlow)) - interior(pair.fixed)).abs().mean().item<double>();
+  EXPECT_LT(after, 0.2 * before);
+  std::mt19937_64 same(4);
+  EXPECT_TRUE(torch::equal(source(same).fixed, pair.fixed));
+  options.size = 256;
+  EXPECT_THROW(MakeKnownMotionPairSource({ sequence }, options), std::invalid_argument);
+  EXPECT_THROW(MakeKnownMotionPairSource({}, options), std::invalid_argument);
 }
 
 TEST(BreathingPairs, PairEveryFrameWithTheFirstByItsTrueFlowDeterministically)

@@ -20,7 +20,7 @@ namespace
 using namespace uraft;
 
 /** `count` labelled pairs registered by `estimator`: a simulated breathing sequence's pairs for `simulatedShare` of
- *  them (each sequence drawn from the next seed), recorded frames warped by known flows for the rest. */
+ *  them (each sequence drawn from the next seed), recorded known-motion pairs for the rest. */
 FineUpdatePool
 RegisterPairs(FlowEstimator & estimator, int count, double simulatedShare, const BreathingPairOptions & breathingOptions,
               const SampleSource & recorded, std::uint64_t & nextSeed, std::mt19937_64 & random,
@@ -88,12 +88,11 @@ DoIt(cli::Arguments & a)
   SampleSource recorded;
   if (!sequences.empty())
   {
-    LabelledPairOptions labelled;
-    labelled.size = breathing.size;
-    labelled.simulatedShare = 0.0;
-    labelled.warped.maximumAmplitude = a.GetDouble("maximumWarp");
-    labelled.warped.lattice = a.GetInt("warpLattice");
-    recorded = MakeLabelledPairSource(sequences, labelled);
+    KnownMotionPairOptions known;
+    known.size = breathing.size;
+    known.motion.maximumDisplacement = a.GetDouble("maximumDisplacement");
+    known.motion.correlationLength = a.GetDouble("correlationLength");
+    recorded = MakeKnownMotionPairSource(sequences, known);
   }
   std::uint64_t seed = FirstTrainingSeed + static_cast<std::uint64_t>(a.GetInt("seed")) * 100000;
   const FineUpdatePool training =
@@ -121,8 +120,8 @@ DoIt(cli::Arguments & a)
   std::ostringstream description;
   description << model.metadata.trainingData << "; fine update: " << a.GetInt("pairs") << " pairs of "
               << breathing.size << " px (simulated breathing share " << simulatedShare
-              << ", recorded frames warped up to " << a.GetDouble("maximumWarp") << " px on a " << a.GetInt("warpLattice")
-              << "-node lattice)";
+              << ", recorded frames warped by known fields up to " << a.GetDouble("maximumDisplacement")
+              << " px, correlated over " << a.GetDouble("correlationLength") << " px)";
   for (const auto & path : sequences.empty() ? std::vector<std::string>{} : a.GetStringVector("trainingSequences"))
   {
     description << "; " << std::filesystem::path(path).filename().string();

@@ -2,7 +2,7 @@
 <executable>
   <category>Registration.U-RAFT</category>
   <title>U-RAFT Fine Update Training</title>
-  <description><![CDATA[Gives a U-RAFT model its fine update, a learned correction of the network's field at the images' own resolution: pairs with a known answer (simulated breathing sequences, and recorded frames warped by random smooth flows) are registered by the network, and the fine update learns what the field misses, by RAFT's sequence loss against the truth.]]></description>
+  <description><![CDATA[Gives a U-RAFT model its fine update, a learned correction of the network's field at the images' own resolution: pairs with a known answer (simulated breathing sequences, and recorded frames warped by known smooth fields as URAFTBenchmark warps them) are registered by the network, and the fine update learns what the field misses, by RAFT's sequence loss against the truth.]]></description>
   <version>0.1.0</version>
   <documentation-url>https://github.com/uraft/uraft/blob/main/Docs/Training.md</documentation-url>
   <license>BSD-3-Clause</license>
@@ -41,12 +41,20 @@
       <constraints><minimum>0</minimum><maximum>1</maximum></constraints>
     </double>
     <double>
-      <name>maximumWarp</name>
-      <label>Largest warp (px)</label>
-      <longflag>maximumWarp</longflag>
-      <description><![CDATA[Upper bound of the largest component of a recorded frame's warp, pixels]]></description>
+      <name>maximumDisplacement</name>
+      <label>Largest displacement (px)</label>
+      <longflag>maximumDisplacement</longflag>
+      <description><![CDATA[Largest magnitude of the known field of a recorded frame, pixels of the pair]]></description>
       <default>6</default>
       <constraints><minimum>0.5</minimum></constraints>
+    </double>
+    <double>
+      <name>correlationLength</name>
+      <label>Correlation length (px)</label>
+      <longflag>correlationLength</longflag>
+      <description><![CDATA[Smoothness of the known field of a recorded frame, pixels of the pair]]></description>
+      <default>48</default>
+      <constraints><minimum>4</minimum></constraints>
     </double>
     <integer>
       <name>pairs</name>
@@ -68,17 +76,9 @@
       <name>pairSize</name>
       <label>Pair size</label>
       <longflag>pairSize</longflag>
-      <description><![CDATA[Square pairs, pixels (a multiple of 8): the simulated frames, and the crops of recorded frames]]></description>
+      <description><![CDATA[Square pairs, pixels (a multiple of 8): the simulated frames, and the recorded frames' imaged areas shrunk to it]]></description>
       <default>256</default>
       <constraints><minimum>32</minimum></constraints>
-    </integer>
-    <integer>
-      <name>warpLattice</name>
-      <label>Warp lattice</label>
-      <longflag>warpLattice</longflag>
-      <description><![CDATA[Nodes per side of the random warps of recorded frames; more nodes, finer motion]]></description>
-      <default>6</default>
-      <constraints><minimum>2</minimum><maximum>32</maximum></constraints>
     </integer>
     <integer>
       <name>cropSize</name>

@@ -1,4 +1,4 @@
-# A fine update trained on simulated breathing, then used by the registration of the network alone; settings that
+# A fine update trained on simulated breathing and on a sequence's known-motion pairs, then used by the registration of the network alone; settings that
 # cannot work are refused before any work. Called with -DBIN=<bin> -DOUT=<folder>.
 include("${CMAKE_CURRENT_LIST_DIR}/../../../../CMake/URAFTRunProgram.cmake")
 
@@ -6,8 +6,8 @@ file(REMOVE_RECURSE "${OUT}")
 file(MAKE_DIRECTORY "${OUT}")
 run("${BIN}/SimulateRespiratoryUltrasound" --outputSequence "${OUT}/sequence.igs.mha" --numberOfFrames 6
     --size 96,96 --spacing 0.3 --seed 3)
-run("${BIN}/URAFTTrainFineUpdate" --outputModel "${OUT}/fine.pt"
-    --pairs 3 --validationPairs 1 --pairSize 64 --cropSize 48 --fineIterations 2 --steps 3 --batchSize 2
+run("${BIN}/URAFTTrainFineUpdate" --outputModel "${OUT}/fine.pt" --trainingSequences "${OUT}/sequence.igs.mha"
+    --simulatedFraction 0.5 --pairs 4 --validationPairs 1 --pairSize 64 --cropSize 48 --fineIterations 2 --steps 3 --batchSize 2
     --threads 1 --seed 5 --returnparameterfile "${OUT}/training.txt")
 file(STRINGS "${OUT}/training.txt" error REGEX "^validationError = [0-9]")
 if(NOT error OR NOT EXISTS "${OUT}/fine.pt")
