@@ -80,6 +80,13 @@
       <default>false</default>
     </boolean>
     <boolean>
+      <name>skipFineUpdate</name>
+      <label>Skip the fine update</label>
+      <description><![CDATA[Where no refinement follows, do not run the models' fine update.]]></description>
+      <longflag>skipFineUpdate</longflag>
+      <default>false</default>
+    </boolean>
+    <boolean>
       <name>warmStart</name>
       <label>Warm start</label>
       <description><![CDATA[In sequences, start each frame from the previous frame's field (U-RAFT, demons, DIS, Farneback); --warmStart=false registers every frame from zero.]]></description>

@@ -111,6 +111,10 @@ std::shared_ptr<FlowEstimator> UntrainedModel()
   Model model = LoadModel(DefaultModelPath());
   torch::manual_seed(0);
   model.network = RAFT(RAFTConfiguration::For(model.metadata.variant));
+  if (model.fineUpdate)
+  {
+    model.fineUpdate = FineUpdateBlock();
+  }
   return std::make_shared<FlowEstimator>(model);
 }
 

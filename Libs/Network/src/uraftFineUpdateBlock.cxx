@@ -17,10 +17,30 @@ FineUpdateBlockImpl::FineUpdateBlockImpl()
   // Not started at zero: a zero last layer passes no gradient to the others, and such a run learned less
   // (Docs/Notebook.md, 2026-12-24).
   auto correction = nn::Conv2d(nn::Conv2dOptions(Width, 2 * BlockSize * BlockSize, 1));
+  constexpr int64_t inputs = 3 * BlockSize * BlockSize + (2 * SearchRadius + 1) * (2 * SearchRadius + 1);
   m_Layers = register_module(
-    "layers", nn::Sequential(dilated(3 * BlockSize * BlockSize, Width, 1), nn::ReLU(), dilated(Width, Width, 2), nn::ReLU(),
+    "layers", nn::Sequential(dilated(inputs, Width, 1), nn::ReLU(), dilated(Width, Width, 2), nn::ReLU(),
                              dilated(Width, Width, 4), nn::ReLU(), dilated(Width, Width, 8), nn::ReLU(),
                              dilated(Width, Width, 1), nn::ReLU(), correction));
+}
+
+torch::Tensor
+FineUpdateBlockImpl::MatchingCosts(const torch::Tensor & fixed, const torch::Tensor & warped)
+{
+  const int64_t height = fixed.size(2);
+  const int64_t width = fixed.size(3);
+  const auto padded =
+    F::pad(warped, F::PadFuncOptions({ SearchRadius, SearchRadius, SearchRadius, SearchRadius }).mode(torch::kReplicate));
+  std::vector<torch::Tensor> costs;
+  for (int64_t dy = 0; dy <= 2 * SearchRadius; ++dy)
+  {
+    for (int64_t dx = 0; dx <= 2 * SearchRadius; ++dx)
+    {
+      const auto shifted = padded.slice(2, dy, dy + height).slice(3, dx, dx + width);
+      costs.push_back(F::avg_pool2d((fixed - shifted).pow(2), F::AvgPool2dFuncOptions(BlockSize)));
+    }
+  }
+  return torch::cat(costs, 1);
 }
 
 std::vector<torch::Tensor>
@@ -39,7 +59,10 @@ FineUpdateBlockImpl::forward(const torch::Tensor & fixed, const torch::Tensor & 
   for (int iteration = 0; iteration < iterations; ++iteration)
   {
     const auto warped = WarpImage(paddedMoving, current);
-    const auto blocks = F::pixel_unshuffle(torch::cat({ paddedFixed, warped, paddedFixed - warped }, 1), BlockSize);
+    const auto blocks =
+      torch::cat({ F::pixel_unshuffle(torch::cat({ paddedFixed, warped, paddedFixed - warped }, 1), BlockSize),
+                   MatchingCosts(paddedFixed, warped) },
+                 1);
     current = current + F::pixel_shuffle(m_Layers->forward(blocks), BlockSize);
     flows.push_back(Unpad(current, padding));
   }

@@ -61,3 +61,20 @@ TEST(FineUpdateBlock, MismatchedShapesAreRefused)
   EXPECT_THROW(block->forward(torch::zeros({ 1, 1, 32, 32 }), torch::zeros({ 1, 1, 32, 32 }), torch::zeros({ 1, 1, 32, 32 }), 1),
                c10::Error);
 }
+
+TEST(FineUpdateBlock, MatchingCostsAreZeroAtTheOffsetThatAlignsTheImages)
+{
+  torch::manual_seed(5);
+  constexpr int64_t r = FineUpdateBlockImpl::SearchRadius;
+  const auto fixed = torch::randn({ 1, 1, 32, 32 });
+  // warped(x) = fixed(x - (1, 2)): shifted back by the offset (1, 2) (rows, columns), it is the fixed image.
+  const auto warped = torch::roll(fixed, { 1, 2 }, { 2, 3 });
+  const auto costs = FineUpdateBlockImpl::MatchingCosts(fixed, warped);
+  ASSERT_EQ(costs.sizes(), (std::vector<int64_t>{ 1, (2 * r + 1) * (2 * r + 1), 8, 8 }));
+  const auto interior = costs.slice(2, 1, 7).slice(3, 1, 7);
+  const int64_t aligned = (1 + r) * (2 * r + 1) + (2 + r);
+  EXPECT_LT(interior.select(1, aligned).abs().max().item<double>(), 1e-6);
+  // Every other offset leaves a difference in every interior block.
+  EXPECT_TRUE(torch::equal(interior.argmin(1), torch::full({ 1, 6, 6 }, aligned, torch::kLong)));
+  EXPECT_GT(interior.select(1, r * (2 * r + 1) + r).min().item<double>(), 0.1);
+}

@@ -39,15 +39,17 @@ struct URAFTSettings
   /** Subtract the network's answer for the fixed image registered to itself
    *  (FlowEstimator::SetZeroMotionCalibration). */
   bool zeroMotionCalibration = true;
+  /** Run the model's fine update, where it has one and no refinement follows (see ApplyTo). */
+  bool fineUpdate = true;
   /** Arithmetic of the network (InferencePrecision). */
   InferencePrecision precision = InferencePrecision::Auto;
   /** Fraction of the fixed image's resolution the network sees, in (0, 4]; AutomaticNetworkScale: one half when a
-   *  full-resolution refinement follows, which restores the detail, unless that leaves the network fewer than
-   *  HalfResolutionMinimumSide pixels; full resolution for the network alone. */
+   *  full-resolution refinement or the model's fine update follows, which restores the detail, unless that leaves
+   *  the network fewer than HalfResolutionMinimumSide pixels; full resolution for the network alone. */
   double networkScale = AutomaticNetworkScale;
   /** Passes of the network over what its own field leaves (FlowEstimator::SetResidualPasses); they recover the
    *  detail of the 1/8-resolution grid when no refinement follows. AutomaticResidualPasses: two for the network
-   *  alone (none when the model has a fine update, see ApplyTo), none before a refinement. */
+   *  alone, none before a refinement or a fine update (see ApplyTo). */
   int residualPasses = AutomaticResidualPasses;
   /** The full-resolution refinement of the network's field (None: the network's own field). */
   FieldRefinementParameters fieldRefinement;
@@ -68,7 +70,7 @@ struct URAFTSettings
     ApplyTo(estimator, warmStarted, fieldRefinement.method != FieldRefinement::None);
   }
   /** The same, resolved as Resolve(refined, shorterSide) does. A model with a fine update runs it when no
-   *  refinement follows, and then makes no automatic residual pass: it does their work at a fraction of the cost. */
+   *  refinement follows, resolved as a refinement: it does the residual passes' work at a fraction of the cost. */
   void ApplyTo(FlowEstimator & estimator, bool warmStarted, bool refined, long shorterSide = 0) const;
   /** One line per setting, automatic ones with the value they resolve to, as ITK's PrintSelf. */
   void Print(std::ostream & os, const std::string & indent) const;

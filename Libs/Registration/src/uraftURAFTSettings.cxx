@@ -50,15 +50,15 @@ URAFTSettings::IterationsFor(bool warmStarted) const
 void
 URAFTSettings::ApplyTo(FlowEstimator & estimator, bool warmStarted, bool refined, long shorterSide) const
 {
-  const URAFTSettings resolved = Resolve(refined, shorterSide);
+  const bool fine = fineUpdate && estimator.GetModel().fineUpdate && !refined;
+  const URAFTSettings resolved = Resolve(refined || fine, shorterSide);
   estimator.SetIterations(static_cast<int>(IterationsFor(warmStarted)));
   estimator.SetZeroMotionCalibration(zeroMotionCalibration);
   estimator.SetPrecision(precision);
   estimator.SetMemoryBudget(memoryBudget);
   estimator.SetNetworkScale(resolved.networkScale);
-  const bool fine = estimator.GetModel().fineUpdate && !refined;
   estimator.SetFineUpdateIterations(fine ? -1 : 0);
-  estimator.SetResidualPasses(fine && residualPasses == AutomaticResidualPasses ? 0 : resolved.residualPasses);
+  estimator.SetResidualPasses(resolved.residualPasses);
 }
 
 void
@@ -79,6 +79,7 @@ URAFTSettings::Print(std::ostream & os, const std::string & indent) const
   os << indent << "Iterations: " << iterations << (iterations == 0 ? " (the model's default)" : "") << '\n';
   os << indent << "WarmStartIterations: " << warmStartIterations << '\n';
   os << indent << "ZeroMotionCalibration: " << (zeroMotionCalibration ? "On" : "Off") << '\n';
+  os << indent << "FineUpdate: " << (fineUpdate ? "On" : "Off") << '\n';
   os << indent << "Precision: " << ToString(precision) << '\n';
   os << indent << "NetworkScale: " << resolved.networkScale;
   if (networkScale == AutomaticNetworkScale)

@@ -53,6 +53,10 @@ UntrainedModel()
     Model model = ShippedModel()->GetModel();
     torch::manual_seed(0);
     model.network = RAFT(RAFTConfiguration::For(model.metadata.variant));
+    if (model.fineUpdate)
+    {
+      model.fineUpdate = FineUpdateBlock();
+    }
     return std::make_shared<FlowEstimator>(model);
   }();
   return estimator;

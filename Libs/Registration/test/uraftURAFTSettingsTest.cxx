@@ -77,6 +77,43 @@ TEST(URAFTSettings, ApplyToGivesTheEstimatorTheResolvedSettings)
   EXPECT_EQ(estimator.GetPrecision(), InferencePrecision::Float32);
 }
 
+TEST(URAFTSettings, AFineUpdateIsResolvedAsARefinementWhereNoneFollows)
+{
+  torch::manual_seed(1);
+  Model model;
+  model.network = RAFT(RAFTConfiguration::For(RAFTVariant::Small));
+  model.fineUpdate = FineUpdateBlock();
+  model.metadata.fineUpdateIterations = 2;
+  FlowEstimator estimator(model);
+  URAFTSettings settings;
+  settings.fieldRefinement.method = FieldRefinement::None;
+  settings.ApplyTo(estimator, false, /*refined=*/false, 256);
+  EXPECT_EQ(estimator.GetNetworkScale(), 0.5);
+  EXPECT_EQ(estimator.GetResidualPasses(), 0);
+  EXPECT_EQ(estimator.FineUpdateIterations(), 2);
+  // Small frames keep the network at full resolution; a refinement replaces the fine update.
+  settings.ApplyTo(estimator, false, false, 100);
+  EXPECT_EQ(estimator.GetNetworkScale(), 1.0);
+  settings.ApplyTo(estimator, false, /*refined=*/true, 256);
+  EXPECT_EQ(estimator.FineUpdateIterations(), 0);
+  EXPECT_EQ(estimator.GetNetworkScale(), 0.5);
+  // What is set explicitly stays.
+  settings.networkScale = 1.0;
+  settings.residualPasses = 1;
+  settings.ApplyTo(estimator, false, false, 256);
+  EXPECT_EQ(estimator.GetNetworkScale(), 1.0);
+  EXPECT_EQ(estimator.GetResidualPasses(), 1);
+  EXPECT_EQ(estimator.FineUpdateIterations(), 2);
+  // Without the fine update, the network alone as it is without one.
+  URAFTSettings without;
+  without.fieldRefinement.method = FieldRefinement::None;
+  without.fineUpdate = false;
+  without.ApplyTo(estimator, false, false, 256);
+  EXPECT_EQ(estimator.FineUpdateIterations(), 0);
+  EXPECT_EQ(estimator.GetNetworkScale(), 1.0);
+  EXPECT_EQ(estimator.GetResidualPasses(), 2);
+}
+
 TEST(URAFTSettings, PrintSaysWhatAutomaticResolvesTo)
 {
   std::ostringstream text;

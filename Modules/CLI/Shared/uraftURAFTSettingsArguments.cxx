@@ -21,6 +21,7 @@ ReadURAFTSettings(const Arguments & arguments)
     }
     settings.iterations = static_cast<unsigned int>(arguments.GetInt("iterations"));
     settings.zeroMotionCalibration = !arguments.GetBool("skipZeroMotionCalibration");
+    settings.fineUpdate = !arguments.GetBool("skipFineUpdate");
     settings.precision = ParseInferencePrecision(arguments.GetString("precision"));
     settings.networkScale = arguments.GetDouble("networkScale");
     settings.residualPasses = arguments.GetInt("residualPasses");

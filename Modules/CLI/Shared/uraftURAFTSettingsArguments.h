@@ -12,8 +12,8 @@ namespace uraft::cli
 
 /** The parameters of the U-RAFT block that every module registering with the network declares in its XML, with
  *  the same names, types and defaults. */
-inline constexpr std::array<std::string_view, 10> URAFTSettingsParameters{
-  "model", "device", "threads", "iterations", "skipZeroMotionCalibration",
+inline constexpr std::array<std::string_view, 11> URAFTSettingsParameters{
+  "model", "device", "threads", "iterations", "skipZeroMotionCalibration", "skipFineUpdate",
   "precision", "networkScale", "residualPasses", "fieldRefinement", "disPreset"
 };
 

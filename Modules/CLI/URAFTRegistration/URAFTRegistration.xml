@@ -129,6 +129,13 @@
       <longflag>skipZeroMotionCalibration</longflag>
       <default>false</default>
     </boolean>
+    <boolean>
+      <name>skipFineUpdate</name>
+      <label>Skip the fine update</label>
+      <description><![CDATA[uraft: where no refinement follows, do not run the model's fine update, a learned correction of the network's field at the images' own resolution; the automatic network scale and residual passes are then those of the network alone.]]></description>
+      <longflag>skipFineUpdate</longflag>
+      <default>false</default>
+    </boolean>
     <string-enumeration>
       <name>fieldRefinement</name>
       <label>Field refinement</label>

@@ -80,8 +80,9 @@ DoIt(cli::Arguments & a)
 
   std::mt19937_64 random(static_cast<std::uint64_t>(a.GetInt("seed")));
   torch::manual_seed(a.GetInt("seed"));
-  // The pairs are registered as the network alone registers: full resolution, its calibration, no residual pass.
+  // The pairs are registered as the network alone registers before a fine update: its calibration, no residual pass.
   FlowEstimator estimator(model);
+  estimator.SetNetworkScale(a.GetDouble("networkScale"));
   const double simulatedShare = sequences.empty() ? 1.0 : a.GetDouble("simulatedFraction");
   BreathingPairOptions breathing;
   breathing.size = a.GetInt("pairSize");
@@ -126,7 +127,8 @@ DoIt(cli::Arguments & a)
   {
     description << "; " << std::filesystem::path(path).filename().string();
   }
-  description << ", " << options.steps << " steps on " << options.cropSize << "-px crops, seed " << a.GetInt("seed");
+  description << ", network at scale " << a.GetDouble("networkScale") << ", " << options.steps << " steps on "
+              << options.cropSize << "-px crops, seed " << a.GetInt("seed");
   model.metadata.trainingData = description.str();
   model.metadata.fineUpdateIterations = options.iterations;
   SaveModel(model, a.GetString("outputModel"));

@@ -88,6 +88,14 @@
       <default>128</default>
       <constraints><minimum>24</minimum></constraints>
     </integer>
+    <double>
+      <name>networkScale</name>
+      <label>Network scale</label>
+      <longflag>networkScale</longflag>
+      <description><![CDATA[Fraction of the pairs' resolution at which the network registers them: that of the registration that will use the model (0.5, the automatic scale before a fine update)]]></description>
+      <default>0.5</default>
+      <constraints><minimum>0.05</minimum><maximum>1</maximum></constraints>
+    </double>
     <integer>
       <name>fineIterations</name>
       <label>Fine iterations</label>

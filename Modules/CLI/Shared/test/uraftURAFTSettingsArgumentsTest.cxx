@@ -43,6 +43,7 @@ TEST(URAFTSettingsArguments, DefaultsAreTheSettingsDefaults)
   EXPECT_EQ(read.threads, defaults.threads);
   EXPECT_EQ(read.iterations, defaults.iterations);
   EXPECT_EQ(read.zeroMotionCalibration, defaults.zeroMotionCalibration);
+  EXPECT_EQ(read.fineUpdate, defaults.fineUpdate);
   EXPECT_EQ(read.precision, defaults.precision);
   EXPECT_EQ(read.networkScale, defaults.networkScale);
   EXPECT_EQ(read.residualPasses, defaults.residualPasses);
@@ -54,12 +55,13 @@ TEST(URAFTSettingsArguments, ReadsEveryParameter)
 {
   const URAFTSettings read = ReadURAFTSettings(
     Parse({ "--model", "m.pt", "--device", "cuda", "--threads", "3", "--iterations", "6", "--skipZeroMotionCalibration",
-            "--precision", "float32", "--networkScale", "0.75", "--residualPasses", "1", "--fieldRefinement", "none" }));
+            "--skipFineUpdate", "--precision", "float32", "--networkScale", "0.75", "--residualPasses", "1", "--fieldRefinement", "none" }));
   EXPECT_EQ(read.modelFileName, "m.pt");
   EXPECT_EQ(read.device, "cuda");
   EXPECT_EQ(read.threads, 3);
   EXPECT_EQ(read.iterations, 6u);
   EXPECT_FALSE(read.zeroMotionCalibration);
+  EXPECT_FALSE(read.fineUpdate);
   EXPECT_EQ(read.precision, InferencePrecision::Float32);
   EXPECT_EQ(read.networkScale, 0.75);
   EXPECT_EQ(read.residualPasses, 1);
