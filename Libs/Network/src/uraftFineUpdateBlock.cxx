@@ -29,12 +29,12 @@ FineUpdateBlockImpl::MatchingCosts(const torch::Tensor & fixed, const torch::Ten
 {
   const int64_t height = fixed.size(2);
   const int64_t width = fixed.size(3);
-  const auto padded =
-    F::pad(warped, F::PadFuncOptions({ SearchRadius, SearchRadius, SearchRadius, SearchRadius }).mode(torch::kReplicate));
+  constexpr int64_t r = SearchRadius;
+  const auto padded = F::pad(warped, F::PadFuncOptions({ r, r, r, r }).mode(torch::kReplicate));
   std::vector<torch::Tensor> costs;
-  for (int64_t dy = 0; dy <= 2 * SearchRadius; ++dy)
+  for (int64_t dy = 0; dy <= 2 * r; ++dy)
   {
-    for (int64_t dx = 0; dx <= 2 * SearchRadius; ++dx)
+    for (int64_t dx = 0; dx <= 2 * r; ++dx)
     {
       const auto shifted = padded.slice(2, dy, dy + height).slice(3, dx, dx + width);
       costs.push_back(F::avg_pool2d((fixed - shifted).pow(2), F::AvgPool2dFuncOptions(BlockSize)));

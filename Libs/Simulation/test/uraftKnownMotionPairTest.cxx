@@ -54,7 +54,8 @@ TEST(KnownMotionPair, FixedIsTheFrameWarpedByTheTruthDeterministically)
   EXPECT_NEAR(LargestMagnitude(pair.truth), 4.0 * 0.3, 0.05 * 4.0 * 0.3);
   const auto warped = WarpFrame(frame, pair.truth);
   const size_t count = frame->GetLargestPossibleRegion().GetNumberOfPixels();
-  EXPECT_TRUE(std::equal(warped->GetBufferPointer(), warped->GetBufferPointer() + count, pair.fixed->GetBufferPointer()));
+  EXPECT_TRUE(
+    std::equal(warped->GetBufferPointer(), warped->GetBufferPointer() + count, pair.fixed->GetBufferPointer()));
   // The moving image is the frame with another gain and new speckle: brighter on average, never identical.
   double frameSum = 0.0, movingSum = 0.0;
   for (size_t i = 0; i < count; ++i)

@@ -36,7 +36,6 @@ struct WarpedPairOptions
   double maximumAmplitude = 8.0;
   double speckle = 0.2;    ///< standard deviation of the multiplicative noise
   double gainRange = 0.2;  ///< moving image's gain in [1 - r, 1 + r]
-  int lattice = 3;         ///< RandomSmoothFlow's nodes per side: more, finer motion
 };
 TrainingSample WarpedPairs(const torch::Tensor & images, const WarpedPairOptions & options, std::mt19937_64 & random);
 

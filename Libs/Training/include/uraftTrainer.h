@@ -66,10 +66,9 @@ struct TrainingOptions
  *  the warm-up, then falling linearly to peak/25e4). LibTorch's C++ API has no OneCycleLR. */
 double OneCycleLearningRate(int64_t step, int64_t steps, double peak, double warmupFraction);
 
-/** A smooth random flow (batch, 2, height, width) in pixels: uniform values in [-amplitude, amplitude] on a
- *  lattice x lattice grid spanning the image, bilinearly interpolated (the starting flows of perturbedStartFraction). */
-torch::Tensor RandomSmoothFlow(int64_t batch, int64_t height, int64_t width, double amplitude, std::mt19937_64 & random,
-                               int lattice = 3);
+/** A smooth random flow (batch, 2, height, width) in pixels: uniform values in [-amplitude, amplitude] on a 3 x 3
+ *  lattice, bilinearly interpolated (the starting flows of perturbedStartFraction). */
+torch::Tensor RandomSmoothFlow(int64_t batch, int64_t height, int64_t width, double amplitude, std::mt19937_64 & random);
 
 struct TrainingProgress
 {

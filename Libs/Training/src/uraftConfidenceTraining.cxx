@@ -42,7 +42,7 @@ WarpedPairs(const torch::Tensor & images, const WarpedPairOptions & options, std
   {
     const double amplitude = options.minimumAmplitude *
       std::pow(options.maximumAmplitude / options.minimumAmplitude, Uniform(random, 0.0, 1.0));
-    flows.push_back(RandomSmoothFlow(1, images.size(2), images.size(3), amplitude, random, options.lattice));
+    flows.push_back(RandomSmoothFlow(1, images.size(2), images.size(3), amplitude, random));
   }
   const auto flow = torch::cat(flows);
   const auto image = images.to(torch::kFloat);

@@ -266,20 +266,16 @@ Trainer::Step(const TrainingSample & raw)
 }
 
 torch::Tensor
-RandomSmoothFlow(int64_t batch, int64_t height, int64_t width, double amplitude, std::mt19937_64 & random, int lattice)
+RandomSmoothFlow(int64_t batch, int64_t height, int64_t width, double amplitude, std::mt19937_64 & random)
 {
-  if (lattice < 2)
-  {
-    throw std::invalid_argument("a random smooth flow needs a lattice of at least 2 x 2 nodes");
-  }
-  // Uniform values on the lattice, bilinearly interpolated: smooth like tissue motion, bounded by amplitude.
+  // Uniform values on a 3 x 3 lattice, bilinearly interpolated: smooth like tissue motion, bounded by amplitude.
   std::uniform_real_distribution<double> unit(0.0, 1.0);
-  std::vector<float> nodes(static_cast<size_t>(batch * 2 * lattice * lattice));
-  for (auto & value : nodes)
+  std::vector<float> lattice(static_cast<size_t>(batch * 2 * 9));
+  for (auto & value : lattice)
   {
     value = static_cast<float>(amplitude * (2.0 * unit(random) - 1.0));
   }
-  const auto coarse = torch::from_blob(nodes.data(), { batch, 2, lattice, lattice }, torch::kFloat);
+  const auto coarse = torch::from_blob(lattice.data(), { batch, 2, 3, 3 }, torch::kFloat);
   return torch::nn::functional::interpolate(coarse,
                                             torch::nn::functional::InterpolateFuncOptions()
                                               .size(std::vector<int64_t>{ height, width })

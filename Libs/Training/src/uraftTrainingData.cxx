@@ -130,7 +130,8 @@ MakeKnownMotionPairSource(const std::vector<ImageSequence> & sequences, const Kn
       if (square.GetSize(0) < static_cast<itk::SizeValueType>(options.size))
       {
         throw std::invalid_argument("a sequence's imaged area (" + std::to_string(square.GetSize(0)) +
-                                    " px) is smaller than the known-motion pairs (" + std::to_string(options.size) + " px)");
+                                    " px) is smaller than the known-motion pairs (" + std::to_string(options.size) +
+                                    " px)");
       }
       recordings->push_back({ sequence.frames, square });
     }
@@ -142,12 +143,13 @@ MakeKnownMotionPairSource(const std::vector<ImageSequence> & sequences, const Kn
   return [recordings, options](std::mt19937_64 & random) {
     const auto & recording = (*recordings)[UniformIndex(random, static_cast<int64_t>(recordings->size()))];
     const auto & frame = recording.frames[UniformIndex(random, static_cast<int64_t>(recording.frames.size()))];
-    const auto pair = MakeKnownMotionPair(CropAndDownsample(frame, recording.square, static_cast<unsigned>(options.size)),
-                                          options.motion, FirstTrainingSeed | (random() >> 24));
-    const auto image = [&](const ImageType * i) {
-      return ImageToTensor(i).to(torch::kFloat).view({ 1, 1, options.size, options.size });
+    const auto shrunk = CropAndDownsample(frame, recording.square, static_cast<unsigned>(options.size));
+    const auto pair = MakeKnownMotionPair(shrunk, options.motion, FirstTrainingSeed | (random() >> 24));
+    const auto tensor = [&](const ImageType * image) {
+      return ImageToTensor(image).to(torch::kFloat).view({ 1, 1, options.size, options.size });
     };
-    return TrainingSample{ image(pair.fixed), image(pair.moving), DisplacementFieldToFlow(pair.truth).to(torch::kFloat).unsqueeze(0) };
+    return TrainingSample{ tensor(pair.fixed), tensor(pair.moving),
+                           DisplacementFieldToFlow(pair.truth).to(torch::kFloat).unsqueeze(0) };
   };
 }
 

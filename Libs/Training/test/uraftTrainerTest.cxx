@@ -83,17 +83,6 @@ TEST(RandomSmoothFlow, IsBoundedSmoothAndReproducible)
   EXPECT_TRUE(torch::equal(flow, RandomSmoothFlow(2, 40, 48, 4.0, again)));
 }
 
-TEST(RandomSmoothFlow, AFinerLatticeVariesOverShorterDistances)
-{
-  std::mt19937_64 random(4);
-  const auto fine = RandomSmoothFlow(1, 50, 50, 4.0, random, 6);
-  ASSERT_EQ(fine.sizes(), (std::vector<int64_t>{ 1, 2, 50, 50 }));
-  EXPECT_LE(fine.abs().max().item<double>(), 4.0 + 1e-5);
-  // Five lattice spacings of 49 / 5 rows: neighbouring rows differ by at most 2 x amplitude over one.
-  EXPECT_LE((fine.slice(2, 1) - fine.slice(2, 0, -1)).abs().max().item<double>(), 2.0 * 4.0 / 9.8 + 1e-4);
-  EXPECT_THROW(RandomSmoothFlow(1, 50, 50, 4.0, random, 1), std::invalid_argument);
-}
-
 TEST(Trainer, LearnsToCorrectPerturbedStarts)
 {
   TrainingOptions options = ShortRunOptions();
