@@ -108,14 +108,8 @@ std::string MissingModel()
  *  model-quality figure must clearly beat to measure the model. */
 std::shared_ptr<FlowEstimator> UntrainedModel()
 {
-  Model model = LoadModel(DefaultModelPath());
   torch::manual_seed(0);
-  model.network = RAFT(RAFTConfiguration::For(model.metadata.variant));
-  if (model.fineUpdate)
-  {
-    model.fineUpdate = FineUpdateBlock();
-  }
-  return std::make_shared<FlowEstimator>(model);
+  return std::make_shared<FlowEstimator>(UntrainedCopy(LoadModel(DefaultModelPath())));
 }
 
 /** Compensates the tissue's breathing sequence and checks it against the truth; returns the share of the true motion

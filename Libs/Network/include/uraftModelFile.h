@@ -60,6 +60,10 @@ void CopyWeights(const Model & source, Model & target);
 /** A model with a network of its own: the same configuration, weights and metadata, sharing no tensor. */
 Model CloneModel(const Model & model);
 
+/** The same configuration and metadata with freshly initialised weights (LibTorch's generator), a fine update
+ *  included where the model has one: the control that a model-quality figure must clearly beat. */
+Model UntrainedCopy(const Model & model);
+
 /** File names of the models shipped with the project (Resources/Models, installed in share/URAFT/Models). */
 inline constexpr const char * ShippedSmallModelFileName = "uraft-small.pt"; ///< the default model
 inline constexpr const char * ShippedFullModelFileName = "uraft-full.pt";

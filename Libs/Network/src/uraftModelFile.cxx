@@ -350,7 +350,7 @@ CopyWeights(const Model & source, Model & target)
 }
 
 Model
-CloneModel(const Model & model)
+UntrainedCopy(const Model & model)
 {
   Model copy = model;
   copy.network = RAFT(model.network->Configuration());
@@ -358,6 +358,13 @@ CloneModel(const Model & model)
   {
     copy.fineUpdate = FineUpdateBlock();
   }
+  return copy;
+}
+
+Model
+CloneModel(const Model & model)
+{
+  Model copy = UntrainedCopy(model);
   CopyWeights(model, copy);
   copy.network->train(model.network->is_training());
   if (model.fineUpdate)

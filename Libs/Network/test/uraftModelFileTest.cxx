@@ -102,6 +102,23 @@ TEST(ModelFile, AFineUpdateTravelsWithItsIterationsAndAModelWithoutOneStaysReada
   EXPECT_THROW(CopyWeights(loaded, withFine), std::invalid_argument);
 }
 
+TEST(ModelFile, AnUntrainedCopyKeepsTheArchitectureAndMetadataWithNewWeights)
+{
+  Model model = RandomModel(RAFTVariant::Small);
+  model.fineUpdate = FineUpdateBlock();
+  const auto original = model.network->parameters().front().clone();
+  const Model untrained = UntrainedCopy(model);
+  EXPECT_EQ(untrained.metadata.trainingData, model.metadata.trainingData);
+  EXPECT_EQ(untrained.metadata.iterations, model.metadata.iterations);
+  EXPECT_EQ(untrained.network->parameters().size(), model.network->parameters().size());
+  EXPECT_FALSE(torch::equal(untrained.network->parameters().front(), model.network->parameters().front()));
+  ASSERT_TRUE(untrained.fineUpdate);
+  EXPECT_NE(untrained.fineUpdate.get(), model.fineUpdate.get());
+  EXPECT_FALSE(torch::equal(untrained.fineUpdate->parameters().front(), model.fineUpdate->parameters().front()));
+  EXPECT_TRUE(torch::equal(model.network->parameters().front(), original)); // the model itself is untouched
+  EXPECT_FALSE(UntrainedCopy(RandomModel(RAFTVariant::Small)).fineUpdate);
+}
+
 TEST(ModelFile, HalfPrecisionStorageHalvesTheFileAndLoadsAsFloat)
 {
   auto model = RandomModel(RAFTVariant::Full);

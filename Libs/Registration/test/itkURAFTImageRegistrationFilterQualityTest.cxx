@@ -50,14 +50,8 @@ std::shared_ptr<FlowEstimator>
 UntrainedModel()
 {
   static std::shared_ptr<FlowEstimator> estimator = [] {
-    Model model = ShippedModel()->GetModel();
     torch::manual_seed(0);
-    model.network = RAFT(RAFTConfiguration::For(model.metadata.variant));
-    if (model.fineUpdate)
-    {
-      model.fineUpdate = FineUpdateBlock();
-    }
-    return std::make_shared<FlowEstimator>(model);
+    return std::make_shared<FlowEstimator>(UntrainedCopy(ShippedModel()->GetModel()));
   }();
   return estimator;
 }

@@ -289,10 +289,9 @@ TEST_F(RegistrationCLI, ModelQualityNetworkFieldAlignsImagesInPhysicalSpace)
                          // URAFTNetworkAcceptance states as a failing target
 
   // The network alone against its control, the same network untrained: the shipped one must do clearly better.
-  Model untrained = LoadModel(fs::path(URAFT_BINARY_DIR) / "share" / "URAFT" / "Models" / "uraft-small.pt");
   torch::manual_seed(0);
-  untrained.network = RAFT(RAFTConfiguration::For(untrained.metadata.variant));
-  SaveModel(untrained, m_Folder / "untrained.pt");
+  SaveModel(UntrainedCopy(LoadModel(fs::path(URAFT_BINARY_DIR) / "share" / "URAFT" / "Models" / "uraft-small.pt")),
+            m_Folder / "untrained.pt");
   auto networkAlone = [&](std::vector<std::string> model) {
     std::vector<std::string> args{ "--fixedVolume", In("fixed.mha"), "--movingVolume", In("moving.mha"),
                                    "--outputDisplacementFieldVolume", In("alone.mha"), "--fieldRefinement", "none",
