@@ -13,7 +13,8 @@ namespace uraft
  *  difference, and block-matching costs: for every 4 x 4 block, the mean squared difference between the fixed image
  *  and the warped one shifted by each whole-pixel offset up to SearchRadius. The costs say directly where each block
  *  fits best, which the images alone let a network find only by chance (Docs/Notebook.md, 2026-12-24). It sees the
- *  blocks' pixels as channels (pixel unshuffle), through dilated convolutions that reach about 66 pixels. */
+ *  blocks' pixels as channels (pixel unshuffle), through dilated convolutions that reach about 66 pixels. It sees
+ *  intensities clamped to the normalised range [-1, 1]. */
 class FineUpdateBlockImpl : public torch::nn::Module
 {
 public:

@@ -51,9 +51,11 @@ FineUpdateBlockImpl::forward(const torch::Tensor & fixed, const torch::Tensor & 
                 flow.size(1) == 2 && flow.size(0) == fixed.size(0) && flow.size(2) == fixed.size(2) &&
                 flow.size(3) == fixed.size(3),
               "the fine update needs images (N, 1, H, W) and a flow (N, 2, H, W) of one size");
+  // Echoes far brighter than the normalisation's upper percentile (wires in water reach 80) gave costs thousands of
+  // times those the block was trained on, and corrections of many pixels (Docs/Notebook.md, 2026-12-24).
   Padding padding;
-  const auto paddedFixed = PadToMultiple(fixed, BlockSize, padding);
-  const auto paddedMoving = PadToMultiple(moving, BlockSize, padding);
+  const auto paddedFixed = PadToMultiple(fixed.clamp(-1.0, 1.0), BlockSize, padding);
+  const auto paddedMoving = PadToMultiple(moving.clamp(-1.0, 1.0), BlockSize, padding);
   auto current = PadToMultiple(flow, BlockSize, padding);
   std::vector<torch::Tensor> flows;
   for (int iteration = 0; iteration < iterations; ++iteration)

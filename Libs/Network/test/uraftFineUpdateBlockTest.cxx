@@ -53,6 +53,21 @@ TEST(FineUpdateBlock, EveryIterationCorrectsTheFlowItIsGiven)
   }
 }
 
+TEST(FineUpdateBlock, EchoesBrighterThanTheNormalisedRangeCorrectAsOnesAtItsTop)
+{
+  torch::manual_seed(5);
+  FineUpdateBlock block;
+  auto fixed = torch::rand({ 1, 1, 32, 32 }) * 2.0 - 1.0;
+  auto moving = torch::rand({ 1, 1, 32, 32 }) * 2.0 - 1.0;
+  const auto flow = torch::zeros({ 1, 2, 32, 32 });
+  fixed.index_put_({ 0, 0, 10, 12 }, 1.0);
+  moving.index_put_({ 0, 0, 11, 12 }, -1.0);
+  const auto atTop = block->forward(fixed, moving, flow, 1)[0];
+  fixed.index_put_({ 0, 0, 10, 12 }, 80.0); // a wire in water, as normalised on a phantom recording
+  moving.index_put_({ 0, 0, 11, 12 }, -5.0);
+  EXPECT_TRUE(torch::equal(block->forward(fixed, moving, flow, 1)[0], atTop));
+}
+
 TEST(FineUpdateBlock, MismatchedShapesAreRefused)
 {
   FineUpdateBlock block;
