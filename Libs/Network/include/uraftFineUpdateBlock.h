@@ -21,6 +21,8 @@ public:
   static constexpr int64_t BlockSize = 4;
   static constexpr int64_t Width = 48;
   static constexpr int64_t SearchRadius = 3; ///< pixels
+  static constexpr int64_t ContrastWindow = 15; ///< pixels
+  static constexpr double ContrastFloor = 0.1; ///< standard deviation below which a window counts as flat
 
   FineUpdateBlockImpl();
   /** fixed and moving (N, 1, H, W), normalised as the network's inputs; flow (N, 2, H, W) in pixels,
@@ -31,6 +33,10 @@ public:
   /** (N, (2r + 1)^2, H / 4, W / 4): each block's mean squared difference for each offset, rows of offsets first;
    *  H and W multiples of BlockSize. */
   static torch::Tensor MatchingCosts(const torch::Tensor & fixed, const torch::Tensor & warped);
+
+  /** (N, 1, H, W) less its mean over each ContrastWindow, over its standard deviation there (at least ContrastFloor):
+   *  speckle of any contrast looks alike, and flat areas stay near zero. */
+  static torch::Tensor LocalContrast(const torch::Tensor & images);
 
 private:
   torch::nn::Sequential m_Layers{ nullptr };

@@ -68,6 +68,19 @@ TEST(FineUpdateBlock, EchoesBrighterThanTheNormalisedRangeCorrectAsOnesAtItsTop)
   EXPECT_TRUE(torch::equal(block->forward(fixed, moving, flow, 1)[0], atTop));
 }
 
+TEST(FineUpdateBlock, LocalContrastIgnoresGainAndOffsetAndKeepsFlatAreasNearZero)
+{
+  torch::manual_seed(6);
+  const auto speckle = torch::randn({ 1, 1, 40, 40 });
+  const auto contrast = FineUpdateBlockImpl::LocalContrast(speckle);
+  EXPECT_NEAR(contrast.std().item<double>(), 1.0, 0.1);
+  const auto brighter = FineUpdateBlockImpl::LocalContrast(3.0 * speckle + 0.4);
+  EXPECT_LT((brighter - contrast).abs().max().item<double>(), 0.01 * contrast.abs().max().item<double>());
+  EXPECT_LT(FineUpdateBlockImpl::LocalContrast(torch::full({ 1, 1, 40, 40 }, -1.0)).abs().max().item<double>(), 1e-5);
+  const auto faintNoise = FineUpdateBlockImpl::LocalContrast(0.01 * speckle - 1.0);
+  EXPECT_LT(faintNoise.std().item<double>(), 0.15); // water's noise is not made into speckle
+}
+
 TEST(FineUpdateBlock, MismatchedShapesAreRefused)
 {
   FineUpdateBlock block;

@@ -62,7 +62,7 @@ UntrainedModel()
     GTEST_SKIP() << "no shipped model under share/URAFT/Models";                                                   \
   }
 
-/** How a case is registered: the pipeline's default, or the network alone (with its residual passes). */
+/** How a case is registered: the pipeline's default, or the network alone (with its fine update). */
 URAFTSettings
 Settings(FieldRefinement refinement, bool calibrate = true)
 {
@@ -267,7 +267,7 @@ TEST(URAFTModelQuality, IdentityPairWithoutTheCalibrationGivesASmallField)
   const auto raw = Settings(FieldRefinement::None, /*calibrate=*/false);
   const auto shipped = MeanDisplacementMagnitude(Register(image, image, raw, ShippedModel())) / grid.spacing[0];
   std::cout << "identity pair, network alone, no calibration: mean |u| " << shipped << " px\n";
-  EXPECT_LT(shipped, 0.09); // today's 0.077 px (Docs/Results.md); the network-accuracy target is 0.02 px
+  EXPECT_LT(shipped, 0.06); // today's 0.050 px (Docs/Results.md); the network-accuracy target is 0.02 px
 }
 
 TEST(URAFTModelQuality, StillPairWithNewSpeckleGivesASmallField)
@@ -282,21 +282,23 @@ TEST(URAFTModelQuality, StillPairWithNewSpeckleGivesASmallField)
     return MeanDisplacementMagnitude(Register(image, noisy, NetworkAlone, estimator)) / grid.spacing[0];
   });
   std::cout << "still pair, new speckle, network alone: mean |u| (px) " << still << "\n";
-  EXPECT_LT(still.shipped, 0.06); // today's 0.047 px
+  EXPECT_LT(still.shipped, 0.045); // today's 0.036 px
   ExpectControlClearlyWorse(still, "still pair with new speckle, network alone");
 }
 
 TEST(URAFTModelQuality, NetworkAloneRecoversATranslationAndASmoothDeformation)
 {
-  // Today's figures: 0.068 mm on the translation, 0.039 mm on the bump (untrained: 1.04 and 0.58 mm).
+  // Today's figures: 0.043 mm on the translation, 0.056 mm on the bump (untrained: 1.06 and 0.58 mm). The bump
+  // (6 px within 20 px) is the one case where the fine update does worse than the two residual passes it
+  // replaced (0.068 and 0.039 mm); its training fields are smoother.
   REQUIRE_SHIPPED_MODEL();
   const auto translation = Translation();
   const auto t = Measure([&](const auto & estimator) { return MeanError(translation, NetworkAlone, estimator); });
   const auto bump = Bump();
   const auto b = Measure([&](const auto & estimator) { return MeanError(bump, NetworkAlone, estimator); });
   std::cout << "network alone: translation of 1.08 mm, EPE (mm) " << t << "; bump, EPE (mm) " << b << "\n";
-  EXPECT_LT(t.shipped, 0.08);
-  EXPECT_LT(b.shipped, 0.045);
+  EXPECT_LT(t.shipped, 0.05);
+  EXPECT_LT(b.shipped, 0.065);
   ExpectControlClearlyWorse(t, "translation, network alone");
   ExpectControlClearlyWorse(b, "bump, network alone");
 }
@@ -318,9 +320,9 @@ TEST(URAFTModelQuality, NetworkAloneBeatsDiffeomorphicDemonsOnSimulatedUltrasoun
   REQUIRE_SHIPPED_MODEL();
   const auto network = Measure([](const auto & estimator) { return BreathingError(NetworkAlone, estimator); });
   const double demons = DemonsBreathingError();
-  std::cout << "breathing pairs, network alone with its residual passes: EPE (mm) " << network
+  std::cout << "breathing pairs, network alone: EPE (mm) " << network
             << "; diffeomorphic demons " << demons << " mm\n";
-  EXPECT_LT(network.shipped, 0.15); // today's 0.135 mm
+  EXPECT_LT(network.shipped, 0.07); // today's 0.063 mm, below the pipeline's 0.074
   EXPECT_LT(network.shipped, demons);
   ExpectControlClearlyWorse(network, "breathing pairs, network alone");
 }
