@@ -14,7 +14,7 @@ namespace uraft
  *  and the warped one shifted by each whole-pixel offset up to SearchRadius. The costs say directly where each block
  *  fits best, which the images alone let a network find only by chance (Docs/Notebook.md, 2026-12-24). It sees the
  *  blocks' pixels as channels (pixel unshuffle), through dilated convolutions that reach about 66 pixels. It sees
- *  intensities clamped to the normalised range [-1, 1]. */
+ *  the images clamped to the normalised range [-1, 1] and divided by their LocalContrast. */
 class FineUpdateBlockImpl : public torch::nn::Module
 {
 public:

@@ -29,8 +29,10 @@ FineUpdateBlockImpl::LocalContrast(const torch::Tensor & images)
 {
   // A square's mean, rows then columns: the border's clipped windows are rectangles, so this is exact.
   constexpr int64_t half = ContrastWindow / 2;
-  const auto rows = F::AvgPool2dFuncOptions({ ContrastWindow, 1 }).stride(1).padding({ half, 0 }).count_include_pad(false);
-  const auto columns = F::AvgPool2dFuncOptions({ 1, ContrastWindow }).stride(1).padding({ 0, half }).count_include_pad(false);
+  const auto rows =
+    F::AvgPool2dFuncOptions({ ContrastWindow, 1 }).stride(1).padding({ half, 0 }).count_include_pad(false);
+  const auto columns =
+    F::AvgPool2dFuncOptions({ 1, ContrastWindow }).stride(1).padding({ 0, half }).count_include_pad(false);
   const auto windowMean = [&](const torch::Tensor & x) { return F::avg_pool2d(F::avg_pool2d(x, rows), columns); };
   const auto mean = windowMean(images);
   const auto variance = (windowMean(images * images) - mean * mean).clamp_min(0.0);
@@ -65,7 +67,9 @@ FineUpdateBlockImpl::forward(const torch::Tensor & fixed, const torch::Tensor & 
                 flow.size(3) == fixed.size(3),
               "the fine update needs images (N, 1, H, W) and a flow (N, 2, H, W) of one size");
   // Echoes far brighter than the normalisation's upper percentile (wires in water reach 80) gave costs thousands of
-  // times those the block was trained on, and corrections of many pixels (Docs/Notebook.md, 2026-12-24).
+  // times those the block was trained on, and corrections of many pixels; and without the local contrast, a
+  // recording's faint speckle under bright bone was corrected worse than the training pairs' (Docs/Notebook.md,
+  // 2026-12-24).
   Padding padding;
   const auto paddedFixed = PadToMultiple(LocalContrast(fixed.clamp(-1.0, 1.0)), BlockSize, padding);
   const auto paddedMoving = PadToMultiple(LocalContrast(moving.clamp(-1.0, 1.0)), BlockSize, padding);
