@@ -7,6 +7,7 @@
 
 #include "uraftConfidenceEstimator.h"
 #include "uraftCorrelationPyramid.h"
+#include "uraftFineUpdateBlock.h"
 #include "uraftFlowEstimator.h"
 #include "uraftOnDemandCorrelation.h"
 #include "uraftRAFT.h"
@@ -145,6 +146,42 @@ UpdateStepSmall(benchmark::State & state)
   for (auto _ : state)
   {
     benchmark::DoNotOptimize(block(hidden, context, correlation, flow));
+  }
+}
+
+/** Parts of the fine update on range(0) x range(0) pixels: range(1) selects the whole block for one iteration (0),
+ *  its matching costs (1), its local contrast of one image (2) or its layers alone (3). */
+void
+FineUpdate(benchmark::State & state)
+{
+  Setup();
+  const auto size = state.range(0);
+  FineUpdateBlock block;
+  block->eval();
+  torch::InferenceMode inference;
+  const auto fixed = torch::randn({ 1, 1, size, size });
+  const auto moving = torch::roll(fixed, { 2, 1 }, { 2, 3 });
+  const auto flow = torch::randn({ 1, 2, size, size });
+  constexpr int64_t cells = FineUpdateBlockImpl::BlockSize * FineUpdateBlockImpl::BlockSize;
+  constexpr int64_t offsets = (2 * FineUpdateBlockImpl::SearchRadius + 1) * (2 * FineUpdateBlockImpl::SearchRadius + 1);
+  const auto blocks = torch::randn({ 1, 3 * cells + offsets, size / 4, size / 4 });
+  const auto layers = block->named_children()[0].value();
+  for (auto _ : state)
+  {
+    switch (state.range(1))
+    {
+      case 0:
+        benchmark::DoNotOptimize(block(fixed, moving, flow, 1));
+        break;
+      case 1:
+        benchmark::DoNotOptimize(FineUpdateBlockImpl::MatchingCosts(fixed, moving));
+        break;
+      case 2:
+        benchmark::DoNotOptimize(FineUpdateBlockImpl::LocalContrast(fixed));
+        break;
+      default:
+        benchmark::DoNotOptimize(layers->as<torch::nn::Sequential>()->forward(blocks));
+    }
   }
 }
 
@@ -352,6 +389,7 @@ BENCHMARK(CorrelationAllPairs)->Arg(256)->Arg(512)->Unit(benchmark::kMillisecond
 BENCHMARK(CorrelationAllPairsLookup)->Arg(256)->Arg(512)->Unit(benchmark::kMillisecond);
 BENCHMARK(CorrelationOnDemand)->Arg(256)->Arg(512)->Unit(benchmark::kMillisecond);
 BENCHMARK(UpdateStepSmall)->Arg(256)->Unit(benchmark::kMillisecond);
+BENCHMARK(FineUpdate)->ArgsProduct({ { 256 }, { 0, 1, 2, 3 } })->Unit(benchmark::kMillisecond);
 constexpr auto Float32 = static_cast<int64_t>(InferencePrecision::Float32);
 constexpr auto BFloat16 = static_cast<int64_t>(InferencePrecision::BFloat16);
 BENCHMARK(WholeFrame)

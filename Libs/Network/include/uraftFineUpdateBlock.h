@@ -14,7 +14,7 @@ namespace uraft
  *  and the warped one shifted by each whole-pixel offset up to SearchRadius. The costs say directly where each block
  *  fits best, which the images alone let a network find only by chance (Docs/Notebook.md, 2026-12-24). It sees the
  *  blocks' pixels as channels (pixel unshuffle), through dilated convolutions that reach about 66 pixels. It sees
- *  the images clamped to the normalised range [-1, 1] and divided by their LocalContrast. */
+ *  the images as PrepareImages gives them. */
 class FineUpdateBlockImpl : public torch::nn::Module
 {
 public:
@@ -29,6 +29,12 @@ public:
    *  fixed(x) ~ moving(x + u(x)). Returns the flow after each of `iterations` updates. Any H and W. */
   std::vector<torch::Tensor> forward(const torch::Tensor & fixed, const torch::Tensor & moving, const torch::Tensor & flow,
                                      int iterations);
+  /** The same for images already through PrepareImages, so that a sequence prepares its reference once. */
+  std::vector<torch::Tensor> Update(const torch::Tensor & preparedFixed, const torch::Tensor & preparedMoving,
+                                    const torch::Tensor & flow, int iterations);
+
+  /** What the block sees of normalised images (N, 1, H, W): clamped to [-1, 1] and divided by their LocalContrast. */
+  static torch::Tensor PrepareImages(const torch::Tensor & images);
 
   /** (N, (2r + 1)^2, H / 4, W / 4): each block's mean squared difference for each offset, rows of offsets first;
    *  H and W multiples of BlockSize. */

@@ -115,7 +115,7 @@ private:
   double m_NetworkScale = 1.0;
   int m_ResidualPasses = 0;
   int m_FineUpdateIterations = -1;
-  torch::Tensor m_FineReference; ///< the reference normalised at its own resolution, for the fine update
+  torch::Tensor m_FineReference; ///< the reference normalised at its own resolution and prepared for the fine update
   std::unique_ptr<FlowEstimator> m_ResidualEstimator; ///< created on first use; caches its own reference encoding
   bool m_ZeroMotionCalibration = true;
   torch::Tensor m_ZeroMotionResponse; ///< padded flow of the reference to itself, for the settings below

@@ -367,9 +367,11 @@ FlowEstimator::EstimateOnce(const torch::Tensor & moving, const torch::Tensor & 
     };
     if (!m_FineReference.defined())
     {
-      m_FineReference = normalised(m_ReferenceImage);
+      m_FineReference = FineUpdateBlockImpl::PrepareImages(normalised(m_ReferenceImage));
     }
-    flow = m_Model.fineUpdate(m_FineReference, normalised(moving), flow, fineIterations).back();
+    flow = m_Model.fineUpdate->Update(m_FineReference, FineUpdateBlockImpl::PrepareImages(normalised(moving)), flow,
+                                      fineIterations)
+             .back();
   }
   return flow.squeeze(0).to(torch::kCPU).contiguous();
 }

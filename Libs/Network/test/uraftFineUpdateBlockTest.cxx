@@ -81,6 +81,37 @@ TEST(FineUpdateBlock, LocalContrastIgnoresGainAndOffsetAndKeepsFlatAreasNearZero
   EXPECT_LT(faintNoise.std().item<double>(), 0.15); // water's noise is not made into speckle
 }
 
+TEST(FineUpdateBlock, LocalContrastUsesTheClippedWindowsMeans)
+{
+  // LibTorch's average pooling over the clipped windows, rows then columns, as the block was trained with.
+  namespace F = torch::nn::functional;
+  constexpr int64_t window = FineUpdateBlockImpl::ContrastWindow;
+  const auto rows = F::AvgPool2dFuncOptions({ window, 1 }).stride(1).padding({ window / 2, 0 }).count_include_pad(false);
+  const auto columns =
+    F::AvgPool2dFuncOptions({ 1, window }).stride(1).padding({ 0, window / 2 }).count_include_pad(false);
+  const auto pooled = [&](const torch::Tensor & x) { return F::avg_pool2d(F::avg_pool2d(x, rows), columns); };
+  torch::manual_seed(7);
+  const auto images = torch::rand({ 1, 1, 616, 820 }) * 2.0 - 1.0; // a recording's size, the clamped range
+  const auto mean = pooled(images);
+  const auto variance = (pooled(images * images) - mean * mean).clamp_min(0.0);
+  const auto expected =
+    (images - mean) / (variance + FineUpdateBlockImpl::ContrastFloor * FineUpdateBlockImpl::ContrastFloor).sqrt();
+  EXPECT_LT((FineUpdateBlockImpl::LocalContrast(images) - expected).abs().max().item<double>(), 1e-4);
+}
+
+TEST(FineUpdateBlock, PreparedImagesGiveTheSameUpdate)
+{
+  torch::manual_seed(8);
+  FineUpdateBlock block;
+  const auto fixed = torch::randn({ 1, 1, 40, 44 });
+  const auto moving = torch::randn({ 1, 1, 40, 44 });
+  const auto flow = torch::randn({ 1, 2, 40, 44 });
+  torch::NoGradGuard noGrad;
+  EXPECT_TRUE(torch::equal(block->forward(fixed, moving, flow, 2)[1],
+                           block->Update(FineUpdateBlockImpl::PrepareImages(fixed),
+                                         FineUpdateBlockImpl::PrepareImages(moving), flow, 2)[1]));
+}
+
 TEST(FineUpdateBlock, MismatchedShapesAreRefused)
 {
   FineUpdateBlock block;

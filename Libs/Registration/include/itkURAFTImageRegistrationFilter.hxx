@@ -228,10 +228,13 @@ URAFTImageRegistrationFilter<TFixedImage, TMovingImage, TDisplacementField>::Gen
 
   const auto size = fixed->GetLargestPossibleRegion().GetSize();
   const long shorterSide = static_cast<long>(std::min(size[0], size[1]));
+  bool refined = false;
   torch::Tensor flow;
   try
   {
-    m_Settings.ApplyTo(*estimator, initialFlow.defined(), m_FieldRefiner != nullptr, shorterSide);
+    // An automatic refinement may give way to the model's fine update; a refiner set as an object always runs.
+    refined = m_FieldRefiner && (!m_FieldRefiner->GivesWayToFineUpdate() || m_Settings.Refines(*estimator, shorterSide));
+    m_Settings.ApplyTo(*estimator, initialFlow.defined(), refined, shorterSide);
     flow = estimator->Estimate(uraft::ImageToTensor(fixed), uraft::ImageToTensor(moving), initialFlow);
   }
   catch (const std::exception & error)
@@ -241,7 +244,7 @@ URAFTImageRegistrationFilter<TFixedImage, TMovingImage, TDisplacementField>::Gen
   m_IterationsRun = static_cast<unsigned int>(estimator->LastIterations());
   this->UpdateProgress(0.8f);
 
-  if (m_FieldRefiner)
+  if (refined)
   {
     try
     {
@@ -261,9 +264,9 @@ URAFTImageRegistrationFilter<TFixedImage, TMovingImage, TDisplacementField>::Gen
     torch::Tensor backward;
     try
     {
-      m_Settings.ApplyTo(*estimator, false, m_FieldRefiner != nullptr, shorterSide);
+      m_Settings.ApplyTo(*estimator, false, refined, shorterSide);
       backward = estimator->Estimate(uraft::ImageToTensor(moving), uraft::ImageToTensor(fixed));
-      if (m_FieldRefiner)
+      if (refined)
       {
         backward = m_FieldRefiner->Refine(moving, fixed, backward);
       }

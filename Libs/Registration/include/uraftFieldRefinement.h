@@ -10,16 +10,18 @@ namespace uraft
 {
 
 /** How the network's field, which it estimates at 1/8 resolution, is refined at full resolution.
- *  DenseInverseSearch (the default) matches patches coarse to fine from the network's field
- *  (uraftDenseInverseSearchRefinement.h); None keeps the network's field, for the network's own accuracy or where
- *  OpenCV's refinement is not wanted. Measured in Docs/Results.md. */
+ *  DenseInverseSearch matches patches coarse to fine from the network's field (uraftDenseInverseSearchRefinement.h);
+ *  None keeps the network's field; Automatic (the default) is None where the model's fine update (FineUpdateBlock)
+ *  runs, which is more accurate than the search on images of 128 pixels and more, and DenseInverseSearch elsewhere
+ *  (URAFTSettings::Refines). Measured in Docs/Results.md. */
 enum class FieldRefinement
 {
   None,
-  DenseInverseSearch
+  DenseInverseSearch,
+  Automatic
 };
 
-/** "none" or "dis"; throws std::invalid_argument otherwise. */
+/** "none", "dis" or "auto"; throws std::invalid_argument otherwise. */
 FieldRefinement ParseFieldRefinement(const std::string & name);
 std::string ToString(FieldRefinement refinement);
 std::ostream & operator<<(std::ostream & os, FieldRefinement refinement);
@@ -27,7 +29,7 @@ std::ostream & operator<<(std::ostream & os, FieldRefinement refinement);
 /** The refinement and the settings of each kind. */
 struct FieldRefinementParameters
 {
-  FieldRefinement method = FieldRefinement::DenseInverseSearch;
+  FieldRefinement method = FieldRefinement::Automatic;
   DenseInverseSearchParameters denseInverseSearch;
 };
 
@@ -36,7 +38,8 @@ struct FieldRefinementParameters
 FieldRefinementParameters ParseFieldRefinementParameters(const std::string & method, const std::string & disPreset);
 
 /** The refinement `parameters.method` of a flow in pixels of `fixed`'s grid ((2, H, W), x then y, the network's
- *  output); `moving` must lie on the same grid. None returns a copy. The first refinement moves OpenCV's parallel
+ *  output); `moving` must lie on the same grid. None returns a copy; Automatic refines as DenseInverseSearch (it
+ *  is the registration that gives way to a model's fine update). The first refinement moves OpenCV's parallel
  *  loops, process-wide, onto the OpenMP threads LibTorch computes on (cv::parallel::setParallelForBackend), so
  *  that the two libraries' thread pools do not compete for the cores. */
 torch::Tensor RefineFlow(const ImageType * fixed, const ImageType * moving, const torch::Tensor & flow,

@@ -19,9 +19,13 @@ public:
   virtual torch::Tensor Refine(const ImageType * fixed, const ImageType * moving, const torch::Tensor & flow) const = 0;
   /** One line naming the refinement and its settings, for PrintSelf and reports. */
   virtual std::string Describe() const = 0;
+  /** Whether the filter skips this refinement where the model runs its fine update instead (an automatic
+   *  refinement, URAFTSettings::Refines). */
+  virtual bool GivesWayToFineUpdate() const { return false; }
 };
 
-/** The refiner of these parameters (dense inverse search); null for FieldRefinement::None. */
+/** The refiner of these parameters (dense inverse search, giving way to a fine update where Automatic); null for
+ *  FieldRefinement::None. */
 std::shared_ptr<const FieldRefiner> CreateFieldRefiner(const FieldRefinementParameters & parameters);
 
 } // namespace uraft

@@ -64,10 +64,17 @@ struct URAFTSettings
   URAFTSettings Resolve(bool refined, long shorterSide = 0) const;
   /** Refinement iterations of one registration, started from a neighbour's field or not (0: the model's). */
   unsigned int IterationsFor(bool warmStarted) const;
-  /** Gives an estimator the network's settings, resolved (Resolve()), for a registration warm-started or not. */
+  /** Whether a registration by this estimator, of images whose shorter side has this many pixels (0: not known,
+   *  taken as large), refines its field with these settings' refinement. An automatic one gives way to the model's
+   *  fine update where the model has one, fineUpdate is on and the network sees the images at half resolution or
+   *  less: the fine update was trained after the half-resolution network, and on smaller images, seen at full
+   *  resolution, dense inverse search was the more accurate in every case measured (Docs/Results.md). */
+  bool Refines(const FlowEstimator & estimator, long shorterSide = 0) const;
+  /** Gives an estimator the network's settings, resolved (Resolve()), for a registration warm-started or not, refined
+   *  as Refines says. */
   void ApplyTo(FlowEstimator & estimator, bool warmStarted = false) const
   {
-    ApplyTo(estimator, warmStarted, fieldRefinement.method != FieldRefinement::None);
+    ApplyTo(estimator, warmStarted, Refines(estimator));
   }
   /** The same, resolved as Resolve(refined, shorterSide) does. A model with a fine update runs it when no
    *  refinement follows, resolved as a refinement: it does the residual passes' work at a fraction of the cost. */

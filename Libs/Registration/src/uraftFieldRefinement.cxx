@@ -14,14 +14,14 @@ namespace uraft
 FieldRefinement
 ParseFieldRefinement(const std::string & name)
 {
-  for (const auto refinement : { FieldRefinement::None, FieldRefinement::DenseInverseSearch })
+  for (const auto refinement : { FieldRefinement::Automatic, FieldRefinement::DenseInverseSearch, FieldRefinement::None })
   {
     if (name == ToString(refinement))
     {
       return refinement;
     }
   }
-  throw std::invalid_argument("unknown refinement '" + name + "' (expected dis or none)");
+  throw std::invalid_argument("unknown refinement '" + name + "' (expected auto, dis or none)");
 }
 
 std::string
@@ -33,6 +33,8 @@ ToString(FieldRefinement refinement)
       return "none";
     case FieldRefinement::DenseInverseSearch:
       return "dis";
+    case FieldRefinement::Automatic:
+      return "auto";
   }
   return "unknown";
 }
@@ -59,6 +61,7 @@ RefineFlow(const ImageType * fixed, const ImageType * moving, const torch::Tenso
   switch (parameters.method)
   {
     case FieldRefinement::DenseInverseSearch:
+    case FieldRefinement::Automatic:
       return RefineFlow(fixed, moving, flow, parameters.denseInverseSearch);
     case FieldRefinement::None:
       break;
@@ -79,7 +82,11 @@ Describe(const FieldRefinementParameters & parameters)
 {
   std::ostringstream text;
   text << parameters.method;
-  if (parameters.method == FieldRefinement::DenseInverseSearch)
+  if (parameters.method == FieldRefinement::Automatic)
+  {
+    text << ": the model's fine update, or dis";
+  }
+  if (parameters.method != FieldRefinement::None)
   {
     const auto & search = parameters.denseInverseSearch;
     text << " (preset " << DenseInverseSearchPresetName(search.preset) << ", finest scale ";
@@ -118,6 +125,7 @@ public:
     return RefineFlow(fixed, moving, flow, m_Parameters);
   }
   std::string Describe() const override { return uraft::Describe(m_Parameters); }
+  bool GivesWayToFineUpdate() const override { return m_Parameters.method == FieldRefinement::Automatic; }
 
 private:
   FieldRefinementParameters m_Parameters;

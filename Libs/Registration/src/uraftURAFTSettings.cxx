@@ -47,6 +47,22 @@ URAFTSettings::IterationsFor(bool warmStarted) const
   return warmStarted && iterations == 0 ? warmStartIterations : iterations;
 }
 
+bool
+URAFTSettings::Refines(const FlowEstimator & estimator, long shorterSide) const
+{
+  switch (fieldRefinement.method)
+  {
+    case FieldRefinement::None:
+      return false;
+    case FieldRefinement::DenseInverseSearch:
+      return true;
+    case FieldRefinement::Automatic:
+      break;
+  }
+  const bool halfResolution = Resolve(/*refined=*/true, shorterSide).networkScale <= 0.5;
+  return !(fineUpdate && estimator.GetModel().fineUpdate && halfResolution);
+}
+
 void
 URAFTSettings::ApplyTo(FlowEstimator & estimator, bool warmStarted, bool refined, long shorterSide) const
 {

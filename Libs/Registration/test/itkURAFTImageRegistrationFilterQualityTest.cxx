@@ -322,7 +322,7 @@ TEST(URAFTModelQuality, NetworkAloneBeatsDiffeomorphicDemonsOnSimulatedUltrasoun
   const double demons = DemonsBreathingError();
   std::cout << "breathing pairs, network alone: EPE (mm) " << network
             << "; diffeomorphic demons " << demons << " mm\n";
-  EXPECT_LT(network.shipped, 0.07); // today's 0.063 mm, below the pipeline's 0.074
+  EXPECT_LT(network.shipped, 0.07); // today's 0.063 mm, below the 0.074 of the DIS refinement
   EXPECT_LT(network.shipped, demons);
   ExpectControlClearlyWorse(network, "breathing pairs, network alone");
 }
@@ -333,7 +333,7 @@ TEST(URAFTModelQuality, PipelineBeatsDiffeomorphicDemonsOnSimulatedUltrasound)
   const double pipeline = BreathingError(Pipeline, ShippedModel());
   const double demons = DemonsBreathingError();
   std::cout << "breathing pairs, pipeline: EPE " << pipeline << " mm; diffeomorphic demons " << demons << " mm\n";
-  EXPECT_LT(pipeline, 0.082); // today's 0.074 mm
+  EXPECT_LT(pipeline, 0.07); // today's 0.063 mm, the fine update's (128-pixel pairs); 0.074 with the DIS refinement
   EXPECT_LT(pipeline, 0.6 * demons);
   // The refinement alone, from the untrained network's field, does not get there on these larger motions.
   const double control = BreathingError(Pipeline, UntrainedModel());

@@ -133,7 +133,7 @@ TEST(URAFTImageRegistrationFilter, PrecisionReachesTheNetwork)
   EXPECT_LT((single - reduced).abs().mean().item<double>(), 0.02);
 }
 
-TEST(URAFTImageRegistrationFilter, RefinesTheNetworksFieldByDenseInverseSearchByDefault)
+TEST(URAFTImageRegistrationFilter, RefinesTheNetworksFieldByDenseInverseSearchWhereAsked)
 {
   synthetic::Grid grid;
   grid.degrees = 20.0;
@@ -148,7 +148,7 @@ TEST(URAFTImageRegistrationFilter, RefinesTheNetworksFieldByDenseInverseSearchBy
     auto filter = FilterType::New();
     filter->SetFixedImage(fixed);
     filter->SetMovingImage(moving);
-    EXPECT_NE(filter->GetFieldRefiner(), nullptr); // dense inverse search
+    EXPECT_NE(filter->GetFieldRefiner(), nullptr); // automatic: dense inverse search or the fine update
     filter->SetSettings(UntrainedSettings(refinement));
     EXPECT_EQ(filter->GetFieldRefiner() == nullptr, refinement == FieldRefinement::None);
     filter->Update();
@@ -163,6 +163,51 @@ TEST(URAFTImageRegistrationFilter, RefinesTheNetworksFieldByDenseInverseSearchBy
   const double network = run(FieldRefinement::None);
   const double refined = run(FieldRefinement::DenseInverseSearch);
   EXPECT_LT(refined, 0.3 * network) << network << " -> " << refined << " mm";
+}
+
+TEST(URAFTImageRegistrationFilter, TheAutomaticRefinementIsTheFineUpdateWhereTheModelHasOneAndHalfResolutionFits)
+{
+  const auto pair = [](unsigned int rows) {
+    synthetic::Grid grid;
+    grid.ny = rows;
+    const auto moving = synthetic::MakeSpeckleImage(grid);
+    const auto centre = synthetic::Centre(moving);
+    const double c[2] = { centre[0], centre[1] };
+    const double amplitude[2] = { 0.4, -0.3 };
+    return std::make_pair(synthetic::Warp(moving, synthetic::MakeBumpField(moving, c, amplitude, 12.0)), moving);
+  };
+  const auto withFineUpdate = TestFolder() / "untrained-fine-update.pt";
+  {
+    torch::manual_seed(2);
+    Model model;
+    model.network = RAFT(RAFTConfiguration::For(RAFTVariant::Small));
+    model.metadata.iterations = 2;
+    model.fineUpdate = FineUpdateBlock();
+    model.metadata.fineUpdateIterations = 2;
+    SaveModel(model, withFineUpdate);
+  }
+  auto run = [&](const std::filesystem::path & model, FieldRefinement refinement, unsigned int rows = 128) {
+    auto settings = UntrainedSettings(refinement);
+    settings.modelFileName = model.string();
+    const auto [fixed, moving] = pair(rows);
+    auto filter = UntrainedFilter(fixed, moving, settings);
+    filter->Update();
+    return DisplacementFieldType::Pointer(filter->GetOutput());
+  };
+  const auto difference = [](const DisplacementFieldType * a, const DisplacementFieldType * b) {
+    return MeanEndPointError(a, b, MetricRegion{});
+  };
+  const auto automatic = run(withFineUpdate, FieldRefinement::Automatic);
+  EXPECT_EQ(difference(automatic, run(withFineUpdate, FieldRefinement::None)), 0.0);
+  EXPECT_GT(difference(automatic, run(withFineUpdate, FieldRefinement::DenseInverseSearch)), 1e-3);
+  // 112 rows leave the network under 64 at half resolution: it sees them at full resolution, and DIS refines.
+  EXPECT_EQ(difference(run(withFineUpdate, FieldRefinement::Automatic, 112),
+                       run(withFineUpdate, FieldRefinement::DenseInverseSearch, 112)),
+            0.0);
+  const auto withoutFineUpdate = UntrainedModelFile();
+  EXPECT_EQ(difference(run(withoutFineUpdate, FieldRefinement::Automatic),
+                       run(withoutFineUpdate, FieldRefinement::DenseInverseSearch)),
+            0.0);
 }
 
 TEST(URAFTImageRegistrationFilter, TheNetworkRunsAtHalfResolutionBeforeARefinementUnlessToldOtherwise)

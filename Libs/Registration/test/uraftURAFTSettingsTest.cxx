@@ -114,6 +114,37 @@ TEST(URAFTSettings, AFineUpdateIsResolvedAsARefinementWhereNoneFollows)
   EXPECT_EQ(estimator.GetResidualPasses(), 2);
 }
 
+TEST(URAFTSettings, AnAutomaticRefinementGivesWayToTheFineUpdate)
+{
+  torch::manual_seed(1);
+  Model model;
+  model.network = RAFT(RAFTConfiguration::For(RAFTVariant::Small));
+  FlowEstimator without(model);
+  model.fineUpdate = FineUpdateBlock();
+  model.metadata.fineUpdateIterations = 2;
+  FlowEstimator with(model);
+  URAFTSettings settings;
+  EXPECT_EQ(settings.fieldRefinement.method, FieldRefinement::Automatic);
+  EXPECT_FALSE(settings.Refines(with));
+  EXPECT_FALSE(settings.Refines(with, 2 * URAFTSettings::HalfResolutionMinimumSide));
+  EXPECT_TRUE(settings.Refines(with, 2 * URAFTSettings::HalfResolutionMinimumSide - 1)); // seen at full resolution
+  EXPECT_TRUE(settings.Refines(without));
+  settings.ApplyTo(with);
+  EXPECT_EQ(with.FineUpdateIterations(), 2);
+  EXPECT_EQ(with.GetNetworkScale(), 0.5);
+  EXPECT_EQ(with.GetResidualPasses(), 0);
+  settings.fineUpdate = false;
+  EXPECT_TRUE(settings.Refines(with));
+  settings.ApplyTo(with);
+  EXPECT_EQ(with.FineUpdateIterations(), 0);
+  settings.fineUpdate = true;
+  settings.fieldRefinement.method = FieldRefinement::DenseInverseSearch;
+  EXPECT_TRUE(settings.Refines(with));
+  settings.fieldRefinement.method = FieldRefinement::None;
+  EXPECT_FALSE(settings.Refines(with));
+  EXPECT_FALSE(settings.Refines(without));
+}
+
 TEST(URAFTSettings, PrintSaysWhatAutomaticResolvesTo)
 {
   std::ostringstream text;

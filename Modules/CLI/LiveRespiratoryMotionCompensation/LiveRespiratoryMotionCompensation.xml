@@ -220,23 +220,24 @@
     <boolean>
       <name>skipFineUpdate</name>
       <label>Skip the fine update</label>
-      <description><![CDATA[uraft: where no refinement follows, do not run the model's fine update, a learned correction of the network's field at the images' own resolution; the automatic network scale and residual passes are then those of the network alone.]]></description>
+      <description><![CDATA[uraft: do not run the model's fine update, a learned correction of the network's field at the images' own resolution; with --fieldRefinement auto, dense inverse search refines the field instead, and with none the automatic network scale and residual passes are those of the network alone.]]></description>
       <longflag>skipFineUpdate</longflag>
       <default>false</default>
     </boolean>
     <string-enumeration>
       <name>fieldRefinement</name>
       <label>Field refinement</label>
-      <description><![CDATA[uraft: how the network's field, estimated at 1/8 resolution, is refined at full resolution. dis (the default) runs OpenCV's dense inverse search started from the network's field; none keeps the network's field as it is.]]></description>
+      <description><![CDATA[uraft: how the network's field, estimated at 1/8 resolution, is refined at full resolution. auto (the default) runs the model's fine update, a learned correction at the images' own resolution, where the model has one and the images are at least 128 pixels on their shorter side, and dis otherwise; dis runs OpenCV's dense inverse search started from the network's field; none keeps the network's field, with the model's fine update where it has one.]]></description>
       <longflag>fieldRefinement</longflag>
-      <default>dis</default>
+      <default>auto</default>
+      <element>auto</element>
       <element>dis</element>
       <element>none</element>
     </string-enumeration>
     <string-enumeration>
       <name>disPreset</name>
       <label>DIS preset</label>
-      <description><![CDATA[uraft, with --fieldRefinement dis: OpenCV's preset of dense inverse search, run with 8 gradient-descent iterations per patch. medium (the default) searches down to 1/2 resolution; fast and ultrafast stop at 1/4 resolution and skip or shorten the variational step, trading accuracy for speed.]]></description>
+      <description><![CDATA[uraft, where dense inverse search refines (--fieldRefinement dis, or auto for a model without a fine update): OpenCV's preset of dense inverse search, run with 8 gradient-descent iterations per patch. medium (the default) searches down to 1/2 resolution; fast and ultrafast stop at 1/4 resolution and skip or shorten the variational step, trading accuracy for speed.]]></description>
       <longflag>disPreset</longflag>
       <default>medium</default>
       <element>medium</element>
@@ -246,7 +247,7 @@
     <double>
       <name>networkScale</name>
       <label>Network scale</label>
-      <description><![CDATA[uraft: the fraction of the frames' resolution at which the network runs; its field is interpolated back and refined at full resolution. 0 (the default) is one half with a refinement and full resolution with --fieldRefinement none.]]></description>
+      <description><![CDATA[uraft: the fraction of the frames' resolution at which the network runs; its field is interpolated back and refined at full resolution. 0 (the default) is one half where a refinement or the model's fine update follows, and full resolution for the network alone.]]></description>
       <longflag>networkScale</longflag>
       <default>0</default>
       <constraints>
@@ -258,7 +259,7 @@
     <integer>
       <name>residualPasses</name>
       <label>Residual passes</label>
-      <description><![CDATA[uraft: passes of the network on what its field leaves: the moving image is warped by the field so far, and the network, seeing both images at twice their resolution, registers the rest, which is composed with the field. -1 (the default) is two with --fieldRefinement none and none with a refinement: the passes make the network's own field more accurate, at one network run each, where no refinement follows. A model with a fine update runs it instead, at a fraction of their cost.]]></description>
+      <description><![CDATA[uraft: passes of the network on what its field leaves: the moving image is warped by the field so far, and the network, seeing both images at twice their resolution, registers the rest, which is composed with the field. -1 (the default) is two for the network alone and none with a refinement: the passes make the network's own field more accurate, at one network run each, where no refinement follows. A model with a fine update runs it instead, at a fraction of their cost.]]></description>
       <longflag>residualPasses</longflag>
       <default>-1</default>
       <constraints>
