@@ -1,8 +1,9 @@
 // Timings of U-RAFT's parts with Google Benchmark, on 2 threads: encoder, correlation (all-pairs build and lookup
-// against the on-demand lookup), one update step, and a whole frame of a sequence (reference encoded once, warm
-// start from the previous flow) in float32 and in bfloat16; the refinements of the filter's field; and a whole
-// sequence registered as the compensation registers it, one frame at a time against frames in parallel; the
-// confidence of a field from its forward and swapped registrations, learned against forward-backward times texture.
+// against the on-demand lookup), one update step, the fine update's parts, and a whole frame of a sequence
+// (reference encoded once, warm start from the previous flow) in float32 and in bfloat16; the refinements of the
+// filter's field; and a whole sequence registered as the compensation registers it, one frame at a time against
+// frames in parallel; the confidence of a field from its forward and swapped registrations, learned against
+// forward-backward times texture.
 //   URAFTMicroBenchmarks [--benchmark_filter=...]   (untrained weights: timings do not depend on them)
 
 #include "uraftConfidenceEstimator.h"
@@ -149,8 +150,8 @@ UpdateStepSmall(benchmark::State & state)
   }
 }
 
-/** Parts of the fine update on range(0) x range(0) pixels: range(1) selects the whole block for one iteration (0),
- *  its matching costs (1), its local contrast of one image (2) or its layers alone (3). */
+/** Parts of the fine update on range(0) x range(0) pixels: range(1) selects one iteration of the whole block, both
+ *  images prepared (0), its matching costs (1), the local contrast of one image (2) or its layers alone (3). */
 void
 FineUpdate(benchmark::State & state)
 {
@@ -163,9 +164,10 @@ FineUpdate(benchmark::State & state)
   const auto moving = torch::roll(fixed, { 2, 1 }, { 2, 3 });
   const auto flow = torch::randn({ 1, 2, size, size });
   constexpr int64_t cells = FineUpdateBlockImpl::BlockSize * FineUpdateBlockImpl::BlockSize;
-  constexpr int64_t offsets = (2 * FineUpdateBlockImpl::SearchRadius + 1) * (2 * FineUpdateBlockImpl::SearchRadius + 1);
+  constexpr int64_t side = 2 * FineUpdateBlockImpl::SearchRadius + 1;
+  constexpr int64_t offsets = side * side;
   const auto blocks = torch::randn({ 1, 3 * cells + offsets, size / 4, size / 4 });
-  const auto layers = block->named_children()[0].value();
+  const auto layers = block->named_children()["layers"]->as<torch::nn::Sequential>();
   for (auto _ : state)
   {
     switch (state.range(1))
@@ -180,7 +182,7 @@ FineUpdate(benchmark::State & state)
         benchmark::DoNotOptimize(FineUpdateBlockImpl::LocalContrast(fixed));
         break;
       default:
-        benchmark::DoNotOptimize(layers->as<torch::nn::Sequential>()->forward(blocks));
+        benchmark::DoNotOptimize(layers->forward(blocks));
     }
   }
 }

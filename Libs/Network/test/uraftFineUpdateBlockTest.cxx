@@ -86,7 +86,8 @@ TEST(FineUpdateBlock, LocalContrastUsesTheClippedWindowsMeans)
   // LibTorch's average pooling over the clipped windows, rows then columns, as the block was trained with.
   namespace F = torch::nn::functional;
   constexpr int64_t window = FineUpdateBlockImpl::ContrastWindow;
-  const auto rows = F::AvgPool2dFuncOptions({ window, 1 }).stride(1).padding({ window / 2, 0 }).count_include_pad(false);
+  const auto rows =
+    F::AvgPool2dFuncOptions({ window, 1 }).stride(1).padding({ window / 2, 0 }).count_include_pad(false);
   const auto columns =
     F::AvgPool2dFuncOptions({ 1, window }).stride(1).padding({ 0, window / 2 }).count_include_pad(false);
   const auto pooled = [&](const torch::Tensor & x) { return F::avg_pool2d(F::avg_pool2d(x, rows), columns); };

@@ -28,8 +28,9 @@ namespace itk
  * (for example the previous frame's in a sequence) warm-starts the network's refinement. The network's field, which it
  * estimates at 1/8 resolution, is then refined at full resolution: by default by the model's fine update, or by
  * dense inverse search started from it where the model has none or the images are small
- * (uraft::URAFTSettings::Refines); or by a uraft::FieldRefiner set as an object (SetFieldRefiner). With either, the network by default sees the images at half resolution, which the refinement
- * makes up for. Every setting is one uraft::URAFTSettings value (SetSettings).
+ * (uraft::URAFTSettings::Refines); or by a uraft::FieldRefiner set as an object (SetFieldRefiner). With either, the
+ * network by default sees the images at half resolution, which the refinement makes up for. Every setting is one
+ * uraft::URAFTSettings value (SetSettings).
  *
  * The network is given either as a model file (the settings' modelFileName; by default the model shipped with the
  * project) or as a shared uraft::FlowEstimator (SetFlowEstimator), which lets many filters of a sequence share one loaded
@@ -94,7 +95,7 @@ public:
 
   /** The full-resolution refinement of the network's field, as an object; null: the network's own field. The
    *  settings' automatic network scale and residual passes follow whether one runs. A refiner that gives way to the
-   *  fine update (the settings' automatic one) runs only where the model has none. */
+   *  fine update (the settings' automatic one) runs only where the settings' Refines says so. */
   void SetFieldRefiner(std::shared_ptr<const uraft::FieldRefiner> refiner);
   const std::shared_ptr<const uraft::FieldRefiner> & GetFieldRefiner() const { return m_FieldRefiner; }
 

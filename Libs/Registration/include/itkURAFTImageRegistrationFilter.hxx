@@ -233,7 +233,8 @@ URAFTImageRegistrationFilter<TFixedImage, TMovingImage, TDisplacementField>::Gen
   try
   {
     // An automatic refinement may give way to the model's fine update; a refiner set as an object always runs.
-    refined = m_FieldRefiner && (!m_FieldRefiner->GivesWayToFineUpdate() || m_Settings.Refines(*estimator, shorterSide));
+    refined = m_FieldRefiner &&
+              (!m_FieldRefiner->GivesWayToFineUpdate() || m_Settings.Refines(*estimator, shorterSide));
     m_Settings.ApplyTo(*estimator, initialFlow.defined(), refined, shorterSide);
     flow = estimator->Estimate(uraft::ImageToTensor(fixed), uraft::ImageToTensor(moving), initialFlow);
   }

@@ -14,7 +14,8 @@ namespace uraft
 FieldRefinement
 ParseFieldRefinement(const std::string & name)
 {
-  for (const auto refinement : { FieldRefinement::Automatic, FieldRefinement::DenseInverseSearch, FieldRefinement::None })
+  for (const auto refinement :
+       { FieldRefinement::Automatic, FieldRefinement::DenseInverseSearch, FieldRefinement::None })
   {
     if (name == ToString(refinement))
     {

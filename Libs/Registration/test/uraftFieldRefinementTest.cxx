@@ -204,7 +204,8 @@ TEST(FieldRefinement, NoneReturnsTheField)
 
 TEST(FieldRefinement, NamesAndSettingsAreChecked)
 {
-  for (const auto refinement : { FieldRefinement::None, FieldRefinement::DenseInverseSearch, FieldRefinement::Automatic })
+  for (const auto refinement :
+       { FieldRefinement::None, FieldRefinement::DenseInverseSearch, FieldRefinement::Automatic })
   {
     EXPECT_EQ(ParseFieldRefinement(ToString(refinement)), refinement);
   }
