@@ -37,6 +37,15 @@ add_test(NAME URAFTBenchmarkRecordingsSmoke
     -P ${CMAKE_CURRENT_SOURCE_DIR}/RunBenchmarkSmokeTest.cmake)
 set_tests_properties(URAFTBenchmarkRecordingsSmoke PROPERTIES LABELS "SharedData;benchmark" TIMEOUT 600
   SKIP_REGULAR_EXPRESSION "Skipped: No recordings")
+# The network-accuracy targets on the benchmark's data, against DIS in the same run (model-quality preset).
+add_test(NAME URAFTNetworkAcceptance.BenchmarkTargetsAgainstDIS
+  COMMAND ${CMAKE_COMMAND}
+    -DBENCHMARK=$<TARGET_FILE:URAFTBenchmark>
+    -DOUTPUT=${CMAKE_CURRENT_BINARY_DIR}/acceptance
+    -DDATA=${URAFT_SHARED_DATA_DIR}
+    -P ${CMAKE_CURRENT_SOURCE_DIR}/RunBenchmarkAcceptanceTest.cmake)
+set_tests_properties(URAFTNetworkAcceptance.BenchmarkTargetsAgainstDIS PROPERTIES
+  LABELS "SharedData;ModelQuality;benchmark" TIMEOUT 600 SKIP_REGULAR_EXPRESSION "Skipped: No recordings")
 
 if(TARGET URAFTCompensation)
   # URAFTStreamingBenchmark: peak memory of RespiratoryMotionCompensation against the sequence's length.

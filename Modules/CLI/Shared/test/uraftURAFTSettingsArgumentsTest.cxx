@@ -28,10 +28,13 @@ Arguments Parse(const std::vector<std::string> & args)
 
 TEST(URAFTSettingsArguments, EveryRegisteringModuleDeclaresTheSameBlock)
 {
-  // The benchmark measures on two threads by default, and its model is uraftSmall's.
+  // The benchmark measures on two threads by default, and its model is uraftSmall's; the live module refines by DIS,
+  // since the fine update does not keep up with 30 frames/s on two cores.
   ExpectSameBlock(RegisteringModules, URAFTSettingsParameters, [](const std::string & module, std::string_view name) {
-    return module.find("Benchmark") != std::string::npos && (name == "threads" || name == "model");
+    return (module.find("Benchmark") != std::string::npos && (name == "threads" || name == "model")) ||
+           (module.find("Live") != std::string::npos && name == "fieldRefinement");
   });
+  EXPECT_EQ(DescriptionOf(RegisteringModules[2]).Find("fieldRefinement")->defaultValue, "dis");
 }
 
 TEST(URAFTSettingsArguments, DefaultsAreTheSettingsDefaults)
