@@ -117,7 +117,7 @@
     <string-enumeration>
       <name>fieldRefinement</name>
       <label>Field refinement</label>
-      <description><![CDATA[How U-RAFT's fields are refined at full resolution, as the filter and the pipeline do: auto (the default: the model's fine update where it has one and the images are at least 128 pixels on their shorter side, dis otherwise), dis (dense inverse search started from the network's field) or none (the network alone, with its fine update where it has one).]]></description>
+      <description><![CDATA[How U-RAFT's fields are refined at full resolution, as the filter and the pipeline do: auto (the default: the model's fine update where it has one and the network sees the images at half resolution or less, by default from 128 pixels on their shorter side; dis otherwise), dis (dense inverse search started from the network's field) or none (the network alone, with its fine update where it has one).]]></description>
       <longflag>fieldRefinement</longflag>
       <default>auto</default>
       <element>auto</element>

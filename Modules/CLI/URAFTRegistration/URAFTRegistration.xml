@@ -139,7 +139,7 @@
     <string-enumeration>
       <name>fieldRefinement</name>
       <label>Field refinement</label>
-      <description><![CDATA[uraft: how the network's field, estimated at 1/8 resolution, is refined at full resolution. auto (the default) runs the model's fine update, a learned correction at the images' own resolution, where the model has one and the images are at least 128 pixels on their shorter side, and dis otherwise; dis runs OpenCV's dense inverse search started from the network's field; none keeps the network's field, with the model's fine update where it has one.]]></description>
+      <description><![CDATA[uraft: how the network's field, estimated at 1/8 resolution, is refined at full resolution. auto (the default) runs the model's fine update, a learned correction at the images' own resolution, where the model has one and the network sees the images at half resolution or less (by default, images of at least 128 pixels on their shorter side), and dis otherwise; dis runs OpenCV's dense inverse search started from the network's field; none keeps the network's field, with the model's fine update where it has one.]]></description>
       <longflag>fieldRefinement</longflag>
       <default>auto</default>
       <element>auto</element>
