@@ -80,9 +80,11 @@ DoIt(cli::Arguments & a)
 
   std::mt19937_64 random(static_cast<std::uint64_t>(a.GetInt("seed")));
   torch::manual_seed(a.GetInt("seed"));
-  // The pairs are registered as the network alone registers before a fine update: its calibration, no residual pass.
+  // The pairs are registered as the network alone registers before a fine update: its calibration, no residual pass,
+  // and not the model's own fine update, where it has one (the shipped model does).
   FlowEstimator estimator(model);
   estimator.SetNetworkScale(a.GetDouble("networkScale"));
+  estimator.SetFineUpdateIterations(0);
   const double simulatedShare = sequences.empty() ? 1.0 : a.GetDouble("simulatedFraction");
   BreathingPairOptions breathing;
   breathing.size = a.GetInt("pairSize");
