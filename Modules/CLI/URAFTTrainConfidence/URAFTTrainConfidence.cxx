@@ -66,6 +66,9 @@ DoIt(cli::Arguments & a)
   SetNumberOfThreads(a.GetInt("threads"));
   RegistrationMethodSettings settings;
   settings.uraft.threads = a.GetInt("threads");
+  // The shipped confidence learned DIS-refined fields, which the live module and the dis method also give it; trained
+  // on the fine update's, it ranked those far worse (Docs/Notebook.md, 2026-12-24).
+  settings.uraft.fieldRefinement.method = FieldRefinement::DenseInverseSearch;
   if (a.HasValue("model"))
   {
     settings.uraft.modelFileName = a.GetString("model");
