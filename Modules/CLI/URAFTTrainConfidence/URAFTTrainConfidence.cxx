@@ -5,6 +5,7 @@
 
 #include "uraftCommandLine.h"
 #include "uraftConfidenceRegistrations.h"
+#include "uraftFieldRefinement.h"
 #include "uraftFlowEstimator.h"
 #include "uraftProgressReporter.h"
 #include "uraftRegistrationMethods.h"
@@ -12,6 +13,7 @@
 #include "uraftTrainingData.h"
 
 #include <iostream>
+#include <memory>
 #include <sstream>
 
 namespace
@@ -37,19 +39,50 @@ LabelledPairs(const cli::Arguments & a)
   return MakeLabelledPairSource(sequences, options);
 }
 
+/** Registers `count` pairs, pair i by methods[i % methods.size()], so that the pool holds each pipeline's errors. */
 ConfidencePool
-RegisterPairs(const SampleSource & pairs, RegistrationMethod & method, int count, std::mt19937_64 & random,
-              const std::string & label)
+RegisterPairs(const SampleSource & pairs, const std::vector<std::unique_ptr<RegistrationMethod>> & methods, int count,
+              std::mt19937_64 & random, const std::string & label)
 {
   cli::ProgressBar bar(label, count, std::cerr);
   std::vector<ConfidencePool> pools;
   for (int i = 0; i < count; ++i)
   {
-    pools.push_back(RegisterForConfidence(method, pairs(random)));
+    pools.push_back(RegisterForConfidence(*methods[static_cast<size_t>(i) % methods.size()], pairs(random)));
     bar.Update(i + 1);
   }
   bar.Finish();
   return count > 0 ? ConcatenatePools(pools) : ConfidencePool{};
+}
+
+/** One U-RAFT pipeline per --fieldRefinements entry. */
+std::vector<std::unique_ptr<RegistrationMethod>>
+RegistrationPipelines(const cli::Arguments & a)
+{
+  std::vector<std::unique_ptr<RegistrationMethod>> methods;
+  for (const auto & name : a.GetStringVector("fieldRefinements"))
+  {
+    RegistrationMethodSettings settings;
+    settings.uraft.threads = a.GetInt("threads");
+    try
+    {
+      settings.uraft.fieldRefinement.method = ParseFieldRefinement(name);
+    }
+    catch (const std::invalid_argument & error)
+    {
+      throw cli::UsageError(std::string("--fieldRefinements: ") + error.what());
+    }
+    if (a.HasValue("model"))
+    {
+      settings.uraft.modelFileName = a.GetString("model");
+    }
+    methods.push_back(CreateRegistrationMethod("uraft", settings));
+  }
+  if (methods.empty())
+  {
+    throw cli::UsageError("--fieldRefinements needs at least one of auto, dis or none");
+  }
+  return methods;
 }
 
 int
@@ -64,24 +97,15 @@ DoIt(cli::Arguments & a)
     throw cli::UsageError("give --outputModel");
   }
   SetNumberOfThreads(a.GetInt("threads"));
-  RegistrationMethodSettings settings;
-  settings.uraft.threads = a.GetInt("threads");
-  // The shipped confidence learned DIS-refined fields, which the live module and the dis method also give it; trained
-  // on the fine update's, it ranked those far worse (Docs/Notebook.md, 2026-12-24).
-  settings.uraft.fieldRefinement.method = FieldRefinement::DenseInverseSearch;
-  if (a.HasValue("model"))
-  {
-    settings.uraft.modelFileName = a.GetString("model");
-  }
-  const auto method = CreateRegistrationMethod("uraft", settings);
+  const auto methods = RegistrationPipelines(a);
 
   std::mt19937_64 random(static_cast<std::uint64_t>(a.GetInt("seed")));
   torch::manual_seed(a.GetInt("seed"));
   ConfidenceModel model;
   model.network = ConfidenceNetwork();
   const SampleSource pairs = LabelledPairs(a);
-  const ConfidencePool training = RegisterPairs(pairs, *method, a.GetInt("pairs"), random, "registering");
-  const ConfidencePool validation = RegisterPairs(pairs, *method, a.GetInt("validationPairs"), random, "validation");
+  const ConfidencePool training = RegisterPairs(pairs, methods, a.GetInt("pairs"), random, "registering");
+  const ConfidencePool validation = RegisterPairs(pairs, methods, a.GetInt("validationPairs"), random, "validation");
 
   ConfidenceTrainingOptions options;
   options.steps = a.GetInt("steps");
@@ -109,6 +133,7 @@ DoIt(cli::Arguments & a)
   }
   description << "; registered by the U-RAFT pipeline"
               << (a.HasValue("model") ? " of " + std::filesystem::path(a.GetString("model")).filename().string() : "")
+              << " with field refinement " << a.GetString("fieldRefinements")
               << "; seed " << a.GetInt("seed");
   model.trainingData = description.str();
   model.trainingSteps = options.steps;

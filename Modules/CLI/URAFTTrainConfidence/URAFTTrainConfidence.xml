@@ -2,7 +2,7 @@
 <executable>
   <category>Registration.U-RAFT</category>
   <title>U-RAFT Confidence Training</title>
-  <description><![CDATA[Trains the network that gives a registration its per-pixel confidence: pairs with a known answer (simulated pairs, and recorded frames warped by random smooth flows) are registered forward and backward by the U-RAFT pipeline, and the network learns the expected end-point error from what the registration leaves, by the negative log-likelihood of the true errors.]]></description>
+  <description><![CDATA[Trains the network that gives a registration its per-pixel confidence: pairs with a known answer (simulated pairs, and recorded frames warped by random smooth flows) are registered forward and backward by the U-RAFT pipeline, with each of the given field refinements in turn, and the network learns the expected end-point error from what the registration leaves, by the negative log-likelihood of the true errors.]]></description>
   <version>0.1.0</version>
   <documentation-url>https://github.com/uraft/uraft/blob/main/Docs/Training.md</documentation-url>
   <license>BSD-3-Clause</license>
@@ -32,6 +32,13 @@
       <channel>input</channel>
       <description><![CDATA[The U-RAFT model whose pipeline registers the pairs (default: the shipped one)]]></description>
     </file>
+    <string-vector>
+      <name>fieldRefinements</name>
+      <label>Field refinements</label>
+      <longflag>fieldRefinements</longflag>
+      <description><![CDATA[The pipeline's field refinements (auto, dis, none) that register the pairs, taken in turn pair by pair, so that the model learns the errors of each]]></description>
+      <default>dis,auto</default>
+    </string-vector>
     <double>
       <name>simulatedFraction</name>
       <label>Simulated share</label>

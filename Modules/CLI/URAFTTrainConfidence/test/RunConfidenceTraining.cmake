@@ -1,4 +1,5 @@
-# A confidence model trained on a simulated sequence, then used by the compensation; a file that is not one is
+# A confidence model trained on a simulated sequence, its pairs registered in turn by the default dis and auto
+# pipelines, then used by the compensation; an unknown refinement, and a file that is not a confidence model, are
 # refused before any work. Called with -DBIN=<bin> -DOUT=<folder>.
 include("${CMAKE_CURRENT_LIST_DIR}/../../../../CMake/URAFTRunProgram.cmake")
 
@@ -20,6 +21,14 @@ run("${BIN}/RespiratoryMotionCompensation" --inputSequence "${OUT}/sequence.igs.
 file(STRINGS "${OUT}/compensation.txt" confidence REGEX "^meanConfidence = 0\\.[0-9]")
 if(NOT confidence)
   message(FATAL_ERROR "the compensation gave no mean confidence with the trained confidence model")
+endif()
+
+# An unknown refinement is refused in one line before any work.
+execute_process(COMMAND "${BIN}/URAFTTrainConfidence" --outputModel "${OUT}/refused.pt" --fieldRefinements dis,elastix
+                        --pairs 1 --steps 1 --threads 1
+  RESULT_VARIABLE status ERROR_VARIABLE error OUTPUT_QUIET)
+if(status EQUAL 0 OR NOT error MATCHES "--fieldRefinements: unknown refinement 'elastix'" OR EXISTS "${OUT}/refused.pt")
+  message(FATAL_ERROR "an unknown field refinement was accepted (${status}): ${error}")
 endif()
 
 # A U-RAFT registration model is no confidence model: refused in one line, nothing written.
