@@ -10,10 +10,12 @@ using namespace uraft::cli;
 namespace
 {
 
+const std::string LiveModule = "Modules/CLI/LiveRespiratoryMotionCompensation/LiveRespiratoryMotionCompensation.xml";
+
 const std::vector<std::string> RegisteringModules{
   "Modules/CLI/URAFTRegistration/URAFTRegistration.xml",
-  "Modules/CLI/RespiratoryMotionCompensation/RespiratoryMotionCompensation.xml",
-  "Modules/CLI/LiveRespiratoryMotionCompensation/LiveRespiratoryMotionCompensation.xml", "Testing/Benchmark/URAFTBenchmark.xml"
+  "Modules/CLI/RespiratoryMotionCompensation/RespiratoryMotionCompensation.xml", LiveModule,
+  "Testing/Benchmark/URAFTBenchmark.xml"
 };
 
 Arguments Parse(const std::vector<std::string> & args)
@@ -32,9 +34,9 @@ TEST(URAFTSettingsArguments, EveryRegisteringModuleDeclaresTheSameBlock)
   // since the fine update does not keep up with 30 frames/s on two cores.
   ExpectSameBlock(RegisteringModules, URAFTSettingsParameters, [](const std::string & module, std::string_view name) {
     return (module.find("Benchmark") != std::string::npos && (name == "threads" || name == "model")) ||
-           (module.find("Live") != std::string::npos && name == "fieldRefinement");
+           (module == LiveModule && name == "fieldRefinement");
   });
-  EXPECT_EQ(DescriptionOf(RegisteringModules[2]).Find("fieldRefinement")->defaultValue, "dis");
+  EXPECT_EQ(DescriptionOf(LiveModule).Find("fieldRefinement")->defaultValue, "dis");
 }
 
 TEST(URAFTSettingsArguments, DefaultsAreTheSettingsDefaults)
