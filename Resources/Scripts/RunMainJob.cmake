@@ -22,7 +22,7 @@ run("${BIN}/SimulateRespiratoryUltrasound"
 
 message(STATUS "Compensating respiratory motion with the shipped U-RAFT model")
 # The command's defaults: each frame warm-started from the previous one's field, one refinement iteration of the
-# network at half resolution, then its field refined at full resolution by dense inverse search (Docs/Results.md).
+# network at half resolution, then the model's fine update at full resolution (Docs/Results.md).
 run("${BIN}/RespiratoryMotionCompensation"
   --inputSequence "${OUT}/lung.igs.mha"
   --registrationMethod uraft

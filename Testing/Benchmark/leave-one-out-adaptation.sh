@@ -2,9 +2,9 @@
 # Test-time adaptation measured on data the model never saw:
 #   Testing/Benchmark/leave-one-out-adaptation.sh <output folder> [adaptation steps, 300]
 # trains two models from scratch, one on the simulator alone (held out: the recordings of ../shared/data) and one on
-# the recordings alone (held out: the simulated lung and liver), adapts each with RespiratoryMotionCompensation
-# --adaptationSteps on every data set it never saw, and prints URAFTBenchmark's mean EPE (px) of the network alone
-# and of the default pipeline before and after. Every step is skipped when its output exists, so a stopped run
+# the recordings alone (held out: the simulated lung and liver), each with its fine update on the same data, adapts
+# each with RespiratoryMotionCompensation --adaptationSteps on every data set it never saw, and prints
+# URAFTBenchmark's mean EPE (px) of the network alone and of the default pipeline (its fine update) before and after. Every step is skipped when its output exists, so a stopped run
 # continues where it stopped.
 set -euo pipefail
 root="$(cd "$(dirname "$0")/../.." && pwd)"
@@ -30,11 +30,19 @@ train() { # <name> <URAFTTrain data arguments...>
     --perturbedStartFraction 0.3 --perturbedStartAmplitude 2 --checkpointDirectory "$dir/checkpoints-warp" \
     --log "$dir/warp.csv" --resume > "$dir/warp.log"
 }
+# Its fine update (Training.md's command) on the same data, one after the other: two trainings of two threads each
+# would share two cores.
+fine() { # <name> <URAFTTrainFineUpdate data arguments...>
+  local dir="$out/$1"
+  [[ -f "$dir/$1-fine.pt" ]] || "$bin/URAFTTrainFineUpdate" --model "$dir/$1.pt" --outputModel "$dir/$1-fine.pt"     "${@:2}" --pairs 1000 --validationPairs 40 --steps 8000 --fineIterations 2 --threads 2 --seed 1 > "$dir/fine.log"
+}
 sequenceArguments=()
 for r in "${recordings[@]}"; do sequenceArguments+=(--trainingSequences "$r"); done
 train simulator-only --simulatedFraction 1 &
 train recordings-only "${sequenceArguments[@]}" --simulatedFraction 0 &
 wait
+fine simulator-only
+fine recordings-only "${sequenceArguments[@]}" --simulatedFraction 0
 
 # The benchmark's simulated sequences (its default seeds and settings), as files to adapt on.
 for tissue in lung liver; do
@@ -54,7 +62,7 @@ benchmark() { # <model> <benchmark data arguments...>: prints "network-alone-EPE
   folder="$out/benchmark-$(basename "${model%.pt}")-$(echo "$*" | md5sum | head -c 8)"
   for mode in network pipeline; do
     local refinement=()
-    [[ $mode == network ]] && refinement=(--fieldRefinement none --residualPasses 0)
+    [[ $mode == network ]] && refinement=(--fieldRefinement none --skipFineUpdate --residualPasses 0)
     [[ -f "$folder-$mode/benchmark.csv" ]] || "$bin/URAFTBenchmark" --outputDirectory "$folder-$mode" --model "$model" \
       --methods uraftSmall --memoryCurve=false --threads 2 "${refinement[@]}" "$@" > "$folder-$mode.log"
   done
@@ -66,7 +74,7 @@ benchmark() { # <model> <benchmark data arguments...>: prints "network-alone-EPE
 printf '| data set | held out by | network alone, before | after | pipeline, before | after | adapting and compensating (s) |\n'
 printf '| --- | --- | ---: | ---: | ---: | ---: | ---: |\n'
 row() { # <data set> <model name> <sequence> <benchmark data arguments...>
-  local name="$1" model="$out/$2/$2.pt" sequence="$3" adapted="$out/$2/$2-$1.pt"
+  local name="$1" model="$out/$2/$2-fine.pt" sequence="$3" adapted="$out/$2/$2-fine-$1.pt"
   shift 3
   local seconds="—" start=$SECONDS # a resumed run's earlier adaptations have no time here
   [[ -f "$adapted" ]] || { adapt "$model" "$sequence" "$adapted"; seconds=$((SECONDS - start)); }

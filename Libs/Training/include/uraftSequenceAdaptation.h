@@ -2,6 +2,7 @@
 #define uraftSequenceAdaptation_h
 
 #include "uraftImageTypes.h"
+#include "uraftFineUpdateTraining.h"
 #include "uraftModelFile.h"
 #include "uraftTrainer.h"
 
@@ -18,6 +19,8 @@ struct AdaptationOptions
   std::uint64_t seed = 1;
   int batchSize = 2;
   double learningRate = 1e-4; ///< peak of the one-cycle schedule: a quarter of training's, for a trained model
+  int fineUpdatePairs = 96;             ///< known-motion pairs of the sequence's frames that the fine update learns from
+  double fineUpdateLearningRate = 1e-4; ///< start of the cosine decay: a fifth of the fine update's training
 };
 
 /** A copy of `model` fine-tuned for options.steps on pairs of the sequence's own frames (random gaps and crops, as
@@ -26,6 +29,15 @@ struct AdaptationOptions
  *  for a sequence without two frames of at least 64 pixels a side. */
 Model AdaptToSequence(const Model & model, const ImageSequence & sequence, const AdaptationOptions & options,
                       const std::function<void(const TrainingProgress &)> & onStep = {});
+
+/** A copy of `model` whose fine update is trained further for options.steps on the sequence's own frames warped by
+ *  known fields (MakeKnownMotionPairSource), registered by the copy's network as the pipeline registers them before
+ *  its fine update: the network learns nothing here, and the fine update learns what the network's field misses on
+ *  this scanner's images. Run it after AdaptToSequence, on its result. The same seed and thread count give the same
+ *  copy. Throws std::invalid_argument for a model without a fine update, no step, or a sequence without a frame of
+ *  at least 64 pixels a side. */
+Model AdaptFineUpdateToSequence(const Model & model, const ImageSequence & sequence, const AdaptationOptions & options,
+                                const std::function<void(const FineUpdateTrainingProgress &)> & onStep = {});
 
 } // namespace uraft
 

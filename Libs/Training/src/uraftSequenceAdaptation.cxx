@@ -1,12 +1,35 @@
 #include "uraftSequenceAdaptation.h"
 
+#include "uraftFlowEstimator.h"
 #include "uraftTrainingData.h"
+#include "uraftURAFTSettings.h"
 
 #include <algorithm>
 #include <stdexcept>
 
 namespace uraft
 {
+namespace
+{
+
+/** The side of the square pairs drawn from the sequence: its frames' smaller side, at most `largest`, in whole
+ *  cells of the network's 1/8 grid. */
+int64_t PairSize(const ImageSequence & sequence, int64_t largest)
+{
+  if (sequence.frames.empty())
+  {
+    throw std::invalid_argument("adaptation needs a sequence with frames");
+  }
+  const auto size = sequence.frames.front()->GetLargestPossibleRegion().GetSize();
+  const int64_t side = std::min<int64_t>(largest, static_cast<int64_t>(std::min(size[0], size[1])) / 8 * 8);
+  if (side < 64)
+  {
+    throw std::invalid_argument("adaptation needs frames of at least 64 pixels a side");
+  }
+  return side;
+}
+
+} // namespace
 
 Model AdaptToSequence(const Model & model, const ImageSequence & sequence, const AdaptationOptions & options,
                       const std::function<void(const TrainingProgress &)> & onStep)
@@ -19,13 +42,8 @@ Model AdaptToSequence(const Model & model, const ImageSequence & sequence, const
   {
     throw std::invalid_argument("adaptation needs a sequence of at least two frames");
   }
-  const auto size = sequence.frames.front()->GetLargestPossibleRegion().GetSize();
   SequencePairOptions pairs;
-  pairs.size = std::min<int64_t>(128, static_cast<int64_t>(std::min(size[0], size[1])) / 8 * 8);
-  if (pairs.size < 64)
-  {
-    throw std::invalid_argument("adaptation needs frames of at least 64 pixels a side");
-  }
+  pairs.size = PairSize(sequence, 128);
   pairs.batchSize = options.batchSize;
   pairs.maximumDownsampling = 1.0;
 
@@ -45,6 +63,43 @@ Model AdaptToSequence(const Model & model, const ImageSequence & sequence, const
   adapted.metadata.trainingSteps = model.metadata.trainingSteps + options.steps; // the trainer counts its own run
   adapted.metadata.trainingData += "; adapted for " + std::to_string(options.steps) + " steps to a sequence of " +
                                    std::to_string(sequence.frames.size()) + " frames";
+  return adapted;
+}
+
+Model AdaptFineUpdateToSequence(const Model & model, const ImageSequence & sequence, const AdaptationOptions & options,
+                                const std::function<void(const FineUpdateTrainingProgress &)> & onStep)
+{
+  if (!model.fineUpdate)
+  {
+    throw std::invalid_argument("the model has no fine update to adapt");
+  }
+  if (options.steps < 1)
+  {
+    throw std::invalid_argument("adaptation needs at least one step");
+  }
+  KnownMotionPairOptions known; // as URAFTTrainFineUpdate's recorded pairs
+  known.size = PairSize(sequence, 256);
+  const SampleSource pairs = MakeKnownMotionPairSource({ sequence }, known);
+
+  torch::manual_seed(options.seed);
+  std::mt19937_64 random(options.seed);
+  Model adapted = CloneModel(model);
+  FlowEstimator network(adapted); // shares the copy's modules; RegisterForFineUpdate turns its fine update off
+  URAFTSettings{}.ApplyTo(network, /*warmStarted=*/false, /*refined=*/false, known.size); // as the pipeline's
+  std::vector<FineUpdatePool> registered;
+  for (int i = 0; i < options.fineUpdatePairs; ++i)
+  {
+    registered.push_back(RegisterForFineUpdate(network, pairs(random)));
+  }
+  FineUpdateTrainingOptions training;
+  training.steps = options.steps;
+  training.cropSize = std::min<int64_t>(128, known.size);
+  training.iterations = std::max(1, model.metadata.fineUpdateIterations);
+  training.learningRate = options.fineUpdateLearningRate;
+  training.seed = options.seed;
+  TrainFineUpdate(adapted.fineUpdate, ConcatenateFineUpdatePools(registered), {}, training, onStep);
+  adapted.metadata.trainingData += "; fine update adapted for " + std::to_string(options.steps) + " steps to " +
+                                   std::to_string(options.fineUpdatePairs) + " known-motion pairs of the sequence";
   return adapted;
 }
 

@@ -1,12 +1,15 @@
 #include "uraftSequenceAdaptation.h"
 
+#include "uraftFlowEstimator.h"
 #include "uraftImagePreprocessing.h"
 #include "uraftRespiratorySimulation.h"
 #include "uraftTensorImageBridge.h"
+#include "uraftTrainingData.h"
 #include "uraftUnsupervisedLoss.h"
 
 #include <gtest/gtest.h>
 
+#include <iostream>
 #include <stdexcept>
 
 using namespace uraft;
@@ -63,7 +66,60 @@ double TargetLoss(Model model, const ImageSequence & sequence)
   return total / static_cast<double>(sequence.frames.size() - 1);
 }
 
+/** Largest absolute difference between two fine updates' parameters. */
+double Difference(const FineUpdateBlock & a, const FineUpdateBlock & b)
+{
+  const auto parameters = b->named_parameters();
+  double largest = 0.0;
+  for (const auto & parameter : a->named_parameters())
+  {
+    largest = std::max(largest, (parameter.value() - parameters[parameter.key()]).abs().max().item<double>());
+  }
+  return largest;
+}
+
+/** The fine update's mean error (px) on known-motion pairs of the sequence that the adaptation never drew. */
+double FineUpdateErrorOnNewPairs(const Model & model, const ImageSequence & sequence)
+{
+  KnownMotionPairOptions known;
+  known.size = 64;
+  const SampleSource pairs = MakeKnownMotionPairSource({ sequence }, known);
+  std::mt19937_64 random(12345);
+  FlowEstimator network(model);
+  std::vector<FineUpdatePool> registered;
+  for (int i = 0; i < 8; ++i)
+  {
+    registered.push_back(RegisterForFineUpdate(network, pairs(random)));
+  }
+  FineUpdateBlock block = model.fineUpdate;
+  return FineUpdateError(block, ConcatenateFineUpdatePools(registered), model.metadata.fineUpdateIterations);
+}
+
 } // namespace
+
+TEST(SequenceAdaptation, FineUpdateLearnsTheSequencesKnownMotionOnACopy)
+{
+  at::set_num_threads(2);
+  const ImageSequence sequence = Breathing();
+  const Model model = LoadModel(DefaultModelPath()); // the shipped model has a fine update
+  ASSERT_TRUE(model.fineUpdate);
+  const Model untouched = CloneModel(model);
+  AdaptationOptions options;
+  options.steps = 40;
+  options.fineUpdatePairs = 16;
+  options.seed = 7;
+  int steps = 0;
+  const Model first =
+    AdaptFineUpdateToSequence(model, sequence, options, [&](const FineUpdateTrainingProgress &) { ++steps; });
+  EXPECT_EQ(steps, 40);
+  EXPECT_EQ(Difference(model.fineUpdate, untouched.fineUpdate), 0.0); // the model given is left as it is
+  EXPECT_EQ(Difference(model, first), 0.0);                           // the network learns nothing here
+  EXPECT_EQ(Difference(first.fineUpdate, AdaptFineUpdateToSequence(model, sequence, options).fineUpdate), 0.0);
+  const double before = FineUpdateErrorOnNewPairs(model, sequence);
+  const double after = FineUpdateErrorOnNewPairs(first, sequence);
+  std::cout << "fine update on new known-motion pairs of the sequence: " << before << " -> " << after << " px\n";
+  EXPECT_LT(after, 0.95 * before) << "before " << before << " px, after " << after << " px";
+}
 
 TEST(SequenceAdaptation, LowersTheUnsupervisedLossOnItsTarget)
 {
@@ -112,4 +168,5 @@ TEST(SequenceAdaptation, RefusesWhatItCannotAdaptTo)
   single.frames.push_back(sequence.frames.front());
   single.timestamps.push_back(0.0);
   EXPECT_THROW(AdaptToSequence(SmallNetwork(), single, options), std::invalid_argument);
+  EXPECT_THROW(AdaptFineUpdateToSequence(SmallNetwork(), sequence, options), std::invalid_argument); // none to adapt
 }

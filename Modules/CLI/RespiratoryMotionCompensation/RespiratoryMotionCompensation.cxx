@@ -204,8 +204,9 @@ ImageSequence AdaptationFrames(const FrameSource & source)
   return frames;
 }
 
-/** --adaptationSteps: a copy of the network fine-tuned on the sequence's own frames, which compensates it (and is
- *  written with --outputModel); the model file is only read. */
+/** --adaptationSteps: a copy of the model fine-tuned on the sequence's own frames (the network by the unsupervised
+ *  loss, then its fine update, where it has one, on the frames warped by known fields), which compensates it (and
+ *  is written with --outputModel); the model file is only read. */
 void AdaptNetwork(const cli::Arguments & a, const FrameSource & source, CompensationParameters & p)
 {
   const ImageSequence sequence = AdaptationFrames(source);
@@ -217,12 +218,22 @@ void AdaptNetwork(const cli::Arguments & a, const FrameSource & source, Compensa
   options.steps = a.GetInt("adaptationSteps");
   options.seed = static_cast<std::uint64_t>(a.GetInt("seed"));
   cli::ProgressBar bar("Adapting the network", options.steps, std::cerr);
-  const Model adapted = AdaptToSequence(model, sequence, options, [&](const TrainingProgress & step) {
+  Model adapted = AdaptToSequence(model, sequence, options, [&](const TrainingProgress & step) {
     std::ostringstream loss;
     loss << "loss " << std::fixed << std::setprecision(4) << step.loss;
     bar.Update(step.step, loss.str());
   });
   bar.Finish();
+  if (adapted.fineUpdate)
+  {
+    cli::ProgressBar fineBar("Adapting the fine update", options.steps, std::cerr);
+    adapted = AdaptFineUpdateToSequence(adapted, sequence, options, [&](const FineUpdateTrainingProgress & step) {
+      std::ostringstream loss;
+      loss << "loss " << std::fixed << std::setprecision(3) << step.loss << " px";
+      fineBar.Update(step.step, loss.str());
+    });
+    fineBar.Finish();
+  }
   if (a.HasValue("outputModel"))
   {
     SaveModel(adapted, a.GetString("outputModel"));

@@ -301,7 +301,7 @@
     <integer>
       <name>adaptationSteps</name>
       <label>Adaptation steps</label>
-      <description><![CDATA[uraft: fine-tune a copy of the network for this many steps on pairs of the sequence's own frames, with the unsupervised training loss, then compensate with it; 0 (the default) uses the model as it is. The model file is never changed.]]></description>
+      <description><![CDATA[uraft: fine-tune a copy of the model for this many steps on the sequence's own frames (the network on pairs of frames with the unsupervised training loss, then its fine update, where it has one, on frames warped by known fields), then compensate with it; 0 (the default) uses the model as it is. The model file is never changed.]]></description>
       <longflag>adaptationSteps</longflag>
       <default>0</default>
       <constraints>
@@ -325,7 +325,7 @@
     <file fileExtensions=".pt">
       <name>outputModel</name>
       <label>Adapted model</label>
-      <description><![CDATA[The adapted network as a model file, for later runs on the same scanner.]]></description>
+      <description><![CDATA[The adapted model as a model file, for later runs on the same scanner.]]></description>
       <channel>output</channel>
       <longflag>outputModel</longflag>
     </file>

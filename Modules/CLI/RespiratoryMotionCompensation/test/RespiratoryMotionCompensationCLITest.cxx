@@ -387,17 +387,28 @@ TEST_F(RespiratoryMotionCompensationCLI, AdaptationWorksOnACopyAndLeavesTheModel
   const Model original = LoadModel(Path("model.pt"));
   EXPECT_EQ(adapted.metadata.trainingSteps, original.metadata.trainingSteps + 2);
   EXPECT_NE(adapted.metadata.trainingData.find("adapted for 2 steps"), std::string::npos);
+  EXPECT_NE(adapted.metadata.trainingData.find("fine update adapted for 2 steps"), std::string::npos);
   EXPECT_EQ(ReadDisplacementFieldSequence(Path("fields.mha")).fields.size(), 6u);
 
-  // The same seed gives the same adapted network.
+  // The same seed gives the same adapted network and fine update, and the fine update did learn.
   const Result again = Run({ "--inputSequence", Path("input.igs.mha"), "--model", Path("model.pt"), "--adaptationSteps",
                              "2", "--seed", "3", "--threads", "1", "--skipResidual", "--outputModel", Path("again.pt") });
   ASSERT_EQ(again.exitCode, 0) << again.err;
-  const auto first = LoadModel(Path("adapted.pt")).network->named_parameters();
-  for (const auto & parameter : LoadModel(Path("again.pt")).network->named_parameters())
+  const Model repeated = LoadModel(Path("again.pt"));
+  const auto first = adapted.network->named_parameters();
+  for (const auto & parameter : repeated.network->named_parameters())
   {
     EXPECT_TRUE(torch::equal(parameter.value(), first[parameter.key()])) << parameter.key();
   }
+  const auto firstFine = adapted.fineUpdate->named_parameters();
+  const auto originalFine = original.fineUpdate->named_parameters();
+  bool fineUpdateLearned = false;
+  for (const auto & parameter : repeated.fineUpdate->named_parameters())
+  {
+    EXPECT_TRUE(torch::equal(parameter.value(), firstFine[parameter.key()])) << parameter.key();
+    fineUpdateLearned = fineUpdateLearned || !torch::equal(parameter.value(), originalFine[parameter.key()]);
+  }
+  EXPECT_TRUE(fineUpdateLearned);
 
   // Adaptation is the network's.
   EXPECT_EQ(Run({ "--inputSequence", Path("input.igs.mha"), "--registrationMethod", "demons", "--adaptationSteps", "2" })
