@@ -1,8 +1,8 @@
 #ifndef uraftSequenceAdaptation_h
 #define uraftSequenceAdaptation_h
 
-#include "uraftImageTypes.h"
 #include "uraftFineUpdateTraining.h"
+#include "uraftImageTypes.h"
 #include "uraftModelFile.h"
 #include "uraftTrainer.h"
 

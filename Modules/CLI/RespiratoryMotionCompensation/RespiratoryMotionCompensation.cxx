@@ -207,7 +207,7 @@ ImageSequence AdaptationFrames(const FrameSource & source)
 /** --adaptationSteps: a copy of the model fine-tuned on the sequence's own frames (the network by the unsupervised
  *  loss, then its fine update, where it has one, on the frames warped by known fields), which compensates it (and
  *  is written with --outputModel); the model file is only read. */
-void AdaptNetwork(const cli::Arguments & a, const FrameSource & source, CompensationParameters & p)
+void AdaptModel(const cli::Arguments & a, const FrameSource & source, CompensationParameters & p)
 {
   const ImageSequence sequence = AdaptationFrames(source);
   const URAFTSettings & uraft = p.registration.uraft;
@@ -312,7 +312,7 @@ int main(int argc, char * argv[])
     CheckCompensationInput(source, parameters); // before an adaptation of minutes
     if (a.GetInt("adaptationSteps") > 0)
     {
-      AdaptNetwork(a, source, parameters);
+      AdaptModel(a, source, parameters);
     }
     progress.Progress(0.02);
 
