@@ -1,10 +1,11 @@
 #!/usr/bin/env bash
 # Test-time adaptation measured on data the model never saw:
-#   Testing/Benchmark/leave-one-out-adaptation.sh <output folder> [adaptation steps, 300]
+#   Testing/Benchmark/leave-one-out-adaptation.sh <output folder> [adaptation steps, 300] [fine update alone, 1000]
 # trains two models from scratch, one on the simulator alone (held out: the recordings of ../shared/data) and one on
 # the recordings alone (held out: the simulated lung and liver), each with its fine update on the same data, adapts
 # each with RespiratoryMotionCompensation --adaptationSteps on every data set it never saw, and prints
-# URAFTBenchmark's mean EPE (px) of the network alone and of the default pipeline (its fine update) before and after. Every step is skipped when its output exists, so a stopped run
+# URAFTBenchmark's mean EPE (px) of the network alone and of the default pipeline (its fine update) before and after,
+# and of the pipeline after adapting the fine update alone (--adaptationSteps 0 --fineUpdateAdaptationSteps). Every step is skipped when its output exists, so a stopped run
 # continues where it stopped.
 set -euo pipefail
 root="$(cd "$(dirname "$0")/../.." && pwd)"
@@ -12,6 +13,7 @@ bin="$root/build/bin"
 data="${URAFT_DATA:-$root/../shared/data}"
 out="$(mkdir -p "$1" && cd "$1" && pwd)"
 steps="${2:-300}"
+fineSteps="${3:-1000}"
 recordings=("$data"/*.igs.mha)
 
 # Phase 1 and phase 3 of the shipped model's recipe (Docs/Training.md), shortened, one thread each.
@@ -52,8 +54,8 @@ for tissue in lung liver; do
     --outputSequence "$out/$tissue.igs.mha" > /dev/null
 done
 
-adapt() { # <model> <sequence> <adapted model>
-  [[ -f "$3" ]] || "$bin/RespiratoryMotionCompensation" --inputSequence "$2" --model "$1" --adaptationSteps "$steps" \
+adapt() { # <model> <sequence> <adapted model> <adaptation arguments...>
+  [[ -f "$3" ]] || "$bin/RespiratoryMotionCompensation" --inputSequence "$2" --model "$1" "${@:4}" \
     --seed 1 --threads 2 --skipResidual --outputModel "$3" --outputTable "${3%.pt}-table.csv" > "${3%.pt}.log"
 }
 benchmark() { # <model> <benchmark data arguments...>: prints "network-alone-EPE pipeline-EPE"
@@ -71,17 +73,22 @@ benchmark() { # <model> <benchmark data arguments...>: prints "network-alone-EPE
   done
 }
 
-printf '| data set | held out by | network alone, before | after | pipeline, before | after | adapting and compensating (s) |\n'
-printf '| --- | --- | ---: | ---: | ---: | ---: | ---: |\n'
+printf '| data set | held out by | network alone, before | after | pipeline, before | after | s | pipeline, fine update alone | s |\n'
+printf '| --- | --- | ---: | ---: | ---: | ---: | ---: | ---: | ---: |\n'
 row() { # <data set> <model name> <sequence> <benchmark data arguments...>
   local name="$1" model="$out/$2/$2-fine.pt" sequence="$3" adapted="$out/$2/$2-fine-$1.pt"
+  local fineOnly="$out/$2/$2-fine-$1-fine-update-alone-$fineSteps.pt"
   shift 3
-  local seconds="—" start=$SECONDS # a resumed run's earlier adaptations have no time here
-  [[ -f "$adapted" ]] || { adapt "$model" "$sequence" "$adapted"; seconds=$((SECONDS - start)); }
+  local seconds="—" fineSeconds="—" start=$SECONDS # a resumed run's earlier adaptations have no time here
+  [[ -f "$adapted" ]] || { adapt "$model" "$sequence" "$adapted" --adaptationSteps "$steps"; seconds=$((SECONDS - start)); }
+  start=$SECONDS
+  [[ -f "$fineOnly" ]] || { adapt "$model" "$sequence" "$fineOnly" --adaptationSteps 0 --fineUpdateAdaptationSteps \
+    "$fineSteps"; fineSeconds=$((SECONDS - start)); }
   read -r networkBefore pipelineBefore <<< "$(benchmark "$model" "$@")"
   read -r networkAfter pipelineAfter <<< "$(benchmark "$adapted" "$@")"
-  printf '| %s | %s | %s | %s | %s | %s | %s |\n' "$name" "$(basename "$model")" "$networkBefore" "$networkAfter" \
-    "$pipelineBefore" "$pipelineAfter" "$seconds"
+  read -r _ pipelineFineOnly <<< "$(benchmark "$fineOnly" "$@")"
+  printf '| %s | %s | %s | %s | %s | %s | %s | %s | %s |\n' "$name" "$(basename "$model")" "$networkBefore" \
+    "$networkAfter" "$pipelineBefore" "$pipelineAfter" "$seconds" "$pipelineFineOnly" "$fineSeconds"
 }
 for tissue in lung liver; do
   row "$tissue" recordings-only "$out/$tissue.igs.mha" --datasets "$tissue"

@@ -19,6 +19,7 @@ struct AdaptationOptions
   std::uint64_t seed = 1;
   int batchSize = 2;
   double learningRate = 1e-4; ///< peak of the one-cycle schedule: a quarter of training's, for a trained model
+  int fineUpdateSteps = 0;              ///< AdaptFineUpdateToSequence's steps
   int fineUpdatePairs = 96;             ///< known-motion pairs of the sequence's frames that the fine update learns from
   double fineUpdateLearningRate = 1e-4; ///< start of the cosine decay: a fifth of the fine update's training
 };
@@ -30,12 +31,12 @@ struct AdaptationOptions
 Model AdaptToSequence(const Model & model, const ImageSequence & sequence, const AdaptationOptions & options,
                       const std::function<void(const TrainingProgress &)> & onStep = {});
 
-/** A copy of `model` whose fine update is trained further for options.steps on the sequence's own frames warped by
- *  known fields (MakeKnownMotionPairSource), registered by the copy's network as the pipeline registers them before
- *  its fine update: the network learns nothing here, and the fine update learns what the network's field misses on
- *  this scanner's images. Run it after AdaptToSequence, on its result. The same seed and thread count give the same
- *  copy. Throws std::invalid_argument for a model without a fine update, no step, or a sequence without a frame of
- *  at least 64 pixels a side. */
+/** A copy of `model` whose fine update is trained further for options.fineUpdateSteps on the sequence's own frames
+ *  warped by known fields (MakeKnownMotionPairSource), registered by the copy's network as the pipeline registers
+ *  them before its fine update: the network learns nothing here, and the fine update learns what the network's
+ *  field misses on this scanner's images. Run it after AdaptToSequence, on its result, if both. The same seed and
+ *  thread count give the same copy. Throws std::invalid_argument for a model without a fine update, no step, or a
+ *  sequence without a frame of at least 64 pixels a side. */
 Model AdaptFineUpdateToSequence(const Model & model, const ImageSequence & sequence, const AdaptationOptions & options,
                                 const std::function<void(const FineUpdateTrainingProgress &)> & onStep = {});
 

@@ -73,9 +73,9 @@ Model AdaptFineUpdateToSequence(const Model & model, const ImageSequence & seque
   {
     throw std::invalid_argument("the model has no fine update to adapt");
   }
-  if (options.steps < 1)
+  if (options.fineUpdateSteps < 1)
   {
-    throw std::invalid_argument("adaptation needs at least one step");
+    throw std::invalid_argument("the fine update's adaptation needs at least one step");
   }
   KnownMotionPairOptions known; // as URAFTTrainFineUpdate's recorded pairs
   known.size = PairSize(sequence, 256);
@@ -92,13 +92,13 @@ Model AdaptFineUpdateToSequence(const Model & model, const ImageSequence & seque
     registered.push_back(RegisterForFineUpdate(network, pairs(random)));
   }
   FineUpdateTrainingOptions training;
-  training.steps = options.steps;
+  training.steps = options.fineUpdateSteps;
   training.cropSize = std::min<int64_t>(128, known.size);
   training.iterations = std::max(1, model.metadata.fineUpdateIterations);
   training.learningRate = options.fineUpdateLearningRate;
   training.seed = options.seed;
   TrainFineUpdate(adapted.fineUpdate, ConcatenateFineUpdatePools(registered), {}, training, onStep);
-  adapted.metadata.trainingData += "; fine update adapted for " + std::to_string(options.steps) + " steps to " +
+  adapted.metadata.trainingData += "; fine update adapted for " + std::to_string(options.fineUpdateSteps) + " steps to " +
                                    std::to_string(options.fineUpdatePairs) + " known-motion pairs of the sequence";
   return adapted;
 }

@@ -105,7 +105,7 @@ TEST(SequenceAdaptation, FineUpdateLearnsTheSequencesKnownMotionOnACopy)
   ASSERT_TRUE(model.fineUpdate);
   const Model untouched = CloneModel(model);
   AdaptationOptions options;
-  options.steps = 40;
+  options.fineUpdateSteps = 40;
   options.fineUpdatePairs = 16;
   options.seed = 7;
   int steps = 0;

@@ -71,6 +71,18 @@ std::string SpectrumTable(const Spectrum & spectrum)
   return csv.str();
 }
 
+/** --adaptationSteps (the network's unsupervised steps) and --fineUpdateAdaptationSteps (its fine update's, by
+ *  default as many), and --seed. */
+AdaptationOptions Adaptation(const cli::Arguments & a)
+{
+  AdaptationOptions options;
+  options.steps = a.GetInt("adaptationSteps");
+  const int fineUpdateSteps = a.GetInt("fineUpdateAdaptationSteps");
+  options.fineUpdateSteps = fineUpdateSteps < 0 ? options.steps : fineUpdateSteps;
+  options.seed = static_cast<std::uint64_t>(a.GetInt("seed"));
+  return options;
+}
+
 /** A value of the residual, or "-" where the residual was not measured. */
 std::string Measured(const std::vector<double> & values, std::size_t i)
 {
@@ -144,13 +156,15 @@ CompensationParameters Parameters(const cli::Arguments & a)
   {
     ConfidenceEstimator::Learned(p.confidenceModel); // a bad file is refused before any registration
   }
-  if ((a.GetInt("adaptationSteps") > 0 || a.HasValue("outputModel")) && p.method != "uraft")
+  const AdaptationOptions adaptation = Adaptation(a);
+  const bool adapts = adaptation.steps > 0 || adaptation.fineUpdateSteps > 0;
+  if ((adapts || a.HasValue("outputModel")) && p.method != "uraft")
   {
-    throw cli::UsageError("--adaptationSteps and --outputModel adapt the U-RAFT network: use --registrationMethod uraft");
+    throw cli::UsageError("--adaptationSteps and --outputModel adapt the U-RAFT model: use --registrationMethod uraft");
   }
-  if (a.HasValue("outputModel") && a.GetInt("adaptationSteps") == 0)
+  if (a.HasValue("outputModel") && !adapts)
   {
-    throw cli::UsageError("--outputModel needs --adaptationSteps");
+    throw cli::UsageError("--outputModel needs --adaptationSteps or --fineUpdateAdaptationSteps");
   }
   p.computeFrequencyMap = a.HasValue("outputReport"); // only the report shows it
   p.warmStart = !a.GetBool("coldStart");
@@ -204,7 +218,7 @@ ImageSequence AdaptationFrames(const FrameSource & source)
   return frames;
 }
 
-/** --adaptationSteps: a copy of the model fine-tuned on the sequence's own frames (the network by the unsupervised
+/** The adaptation: a copy of the model fine-tuned on the sequence's own frames (the network by the unsupervised
  *  loss, then its fine update, where it has one, on the frames warped by known fields), which compensates it (and
  *  is written with --outputModel); the model file is only read. */
 void AdaptModel(const cli::Arguments & a, const FrameSource & source, CompensationParameters & p)
@@ -213,20 +227,26 @@ void AdaptModel(const cli::Arguments & a, const FrameSource & source, Compensati
   const URAFTSettings & uraft = p.registration.uraft;
   const Model model =
     LoadModel(uraft.modelFileName.empty() ? DefaultModelPath() : std::filesystem::path(uraft.modelFileName));
-  SetNumberOfThreads(uraft.threads);
-  AdaptationOptions options;
-  options.steps = a.GetInt("adaptationSteps");
-  options.seed = static_cast<std::uint64_t>(a.GetInt("seed"));
-  cli::ProgressBar bar("Adapting the network", options.steps, std::cerr);
-  Model adapted = AdaptToSequence(model, sequence, options, [&](const TrainingProgress & step) {
-    std::ostringstream loss;
-    loss << "loss " << std::fixed << std::setprecision(4) << step.loss;
-    bar.Update(step.step, loss.str());
-  });
-  bar.Finish();
-  if (adapted.fineUpdate)
+  const AdaptationOptions options = Adaptation(a);
+  if (!model.fineUpdate && a.GetInt("fineUpdateAdaptationSteps") > 0)
   {
-    cli::ProgressBar fineBar("Adapting the fine update", options.steps, std::cerr);
+    throw cli::UsageError("--fineUpdateAdaptationSteps: the model has no fine update");
+  }
+  SetNumberOfThreads(uraft.threads);
+  Model adapted = model; // AdaptToSequence and AdaptFineUpdateToSequence each return a copy
+  if (options.steps > 0)
+  {
+    cli::ProgressBar bar("Adapting the network", options.steps, std::cerr);
+    adapted = AdaptToSequence(model, sequence, options, [&](const TrainingProgress & step) {
+      std::ostringstream loss;
+      loss << "loss " << std::fixed << std::setprecision(4) << step.loss;
+      bar.Update(step.step, loss.str());
+    });
+    bar.Finish();
+  }
+  if (adapted.fineUpdate && options.fineUpdateSteps > 0)
+  {
+    cli::ProgressBar fineBar("Adapting the fine update", options.fineUpdateSteps, std::cerr);
     adapted = AdaptFineUpdateToSequence(adapted, sequence, options, [&](const FineUpdateTrainingProgress & step) {
       std::ostringstream loss;
       loss << "loss " << std::fixed << std::setprecision(3) << step.loss << " px";
@@ -310,7 +330,7 @@ int main(int argc, char * argv[])
     cli::ProgressReporter progress("RespiratoryMotionCompensation", "Respiratory motion compensation");
     const FileFrameSource source(a.GetString("inputSequence"), parameters.frameRate);
     CheckCompensationInput(source, parameters); // before an adaptation of minutes
-    if (a.GetInt("adaptationSteps") > 0)
+    if (const AdaptationOptions adaptation = Adaptation(a); adaptation.steps > 0 || adaptation.fineUpdateSteps > 0)
     {
       AdaptModel(a, source, parameters);
     }

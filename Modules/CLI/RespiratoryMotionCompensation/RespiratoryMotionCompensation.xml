@@ -297,7 +297,7 @@
 
   <parameters advanced="true">
     <label>Adaptation</label>
-    <description><![CDATA[Test-time adaptation of the network to the sequence.]]></description>
+    <description><![CDATA[Test-time adaptation of the model to the sequence.]]></description>
     <integer>
       <name>adaptationSteps</name>
       <label>Adaptation steps</label>
@@ -306,6 +306,18 @@
       <default>0</default>
       <constraints>
         <minimum>0</minimum>
+        <maximum>100000</maximum>
+        <step>1</step>
+      </constraints>
+    </integer>
+    <integer>
+      <name>fineUpdateAdaptationSteps</name>
+      <label>Fine-update adaptation steps</label>
+      <description><![CDATA[uraft: steps of the fine update's adaptation on the sequence's frames warped by known fields; -1 (the default) takes --adaptationSteps, and with --adaptationSteps 0 a positive count adapts the fine update alone.]]></description>
+      <longflag>fineUpdateAdaptationSteps</longflag>
+      <default>-1</default>
+      <constraints>
+        <minimum>-1</minimum>
         <maximum>100000</maximum>
         <step>1</step>
       </constraints>

@@ -410,10 +410,35 @@ TEST_F(RespiratoryMotionCompensationCLI, AdaptationWorksOnACopyAndLeavesTheModel
   }
   EXPECT_TRUE(fineUpdateLearned);
 
-  // Adaptation is the network's.
+  // Adaptation is the U-RAFT model's.
   EXPECT_EQ(Run({ "--inputSequence", Path("input.igs.mha"), "--registrationMethod", "demons", "--adaptationSteps", "2" })
               .exitCode,
             2);
+}
+
+TEST_F(RespiratoryMotionCompensationCLI, TheFineUpdateIsAdaptedAloneWhereAskedAndOnlyWhereTheModelHasOne)
+{
+  Simulate(6, "input.igs.mha", false, 64);
+  const Result r = Run({ "--inputSequence", Path("input.igs.mha"), "--adaptationSteps", "0",
+                         "--fineUpdateAdaptationSteps", "2", "--seed", "3", "--threads", "1", "--skipResidual",
+                         "--outputModel", Path("fine.pt") });
+  ASSERT_EQ(r.exitCode, 0) << r.err;
+  const Model adapted = LoadModel(Path("fine.pt"));
+  const Model shipped = LoadModel(DefaultModelPath());
+  EXPECT_EQ(adapted.metadata.trainingSteps, shipped.metadata.trainingSteps); // the network took no step
+  const auto network = shipped.network->named_parameters();
+  for (const auto & parameter : adapted.network->named_parameters())
+  {
+    EXPECT_TRUE(torch::equal(parameter.value(), network[parameter.key()])) << parameter.key();
+  }
+  EXPECT_NE(adapted.metadata.trainingData.find("fine update adapted for 2 steps"), std::string::npos);
+
+  // The full model has no fine update: refused in one line, before any registration, and no model is written.
+  const Result refused = Run({ "--inputSequence", Path("input.igs.mha"), "--model", ShippedModelPath(ShippedFullModelFileName).string(),
+                               "--fineUpdateAdaptationSteps", "2", "--outputModel", Path("none.pt") });
+  EXPECT_NE(refused.exitCode, 0);
+  EXPECT_NE(refused.err.find("the model has no fine update"), std::string::npos) << refused.err;
+  EXPECT_FALSE(fs::exists(Path("none.pt")));
 }
 
 TEST_F(RespiratoryMotionCompensationCLI, AnEightBitSequenceIsCompensatedIntoAnEightBitOne)
