@@ -5,8 +5,8 @@
 # the recordings alone (held out: the simulated lung and liver), each with its fine update on the same data, adapts
 # each with RespiratoryMotionCompensation --adaptationSteps on every data set it never saw, and prints
 # URAFTBenchmark's mean EPE (px) of the network alone and of the default pipeline (its fine update) before and after,
-# and of the pipeline after adapting the fine update alone (--adaptationSteps 0 --fineUpdateAdaptationSteps). Every step is skipped when its output exists, so a stopped run
-# continues where it stopped.
+# and of the pipeline after adapting the fine update alone (--adaptationSteps 0 --fineUpdateAdaptationSteps). Every
+# step is skipped when its output exists, so a stopped run continues where it stopped.
 set -euo pipefail
 root="$(cd "$(dirname "$0")/../.." && pwd)"
 bin="$root/build/bin"
@@ -36,7 +36,8 @@ train() { # <name> <URAFTTrain data arguments...>
 # would share two cores.
 fine() { # <name> <URAFTTrainFineUpdate data arguments...>
   local dir="$out/$1"
-  [[ -f "$dir/$1-fine.pt" ]] || "$bin/URAFTTrainFineUpdate" --model "$dir/$1.pt" --outputModel "$dir/$1-fine.pt"     "${@:2}" --pairs 1000 --validationPairs 40 --steps 8000 --fineIterations 2 --threads 2 --seed 1 > "$dir/fine.log"
+  [[ -f "$dir/$1-fine.pt" ]] || "$bin/URAFTTrainFineUpdate" --model "$dir/$1.pt" --outputModel "$dir/$1-fine.pt" \
+    "${@:2}" --pairs 1000 --validationPairs 40 --steps 8000 --fineIterations 2 --threads 2 --seed 1 > "$dir/fine.log"
 }
 sequenceArguments=()
 for r in "${recordings[@]}"; do sequenceArguments+=(--trainingSequences "$r"); done
@@ -73,17 +74,20 @@ benchmark() { # <model> <benchmark data arguments...>: prints "network-alone-EPE
   done
 }
 
-printf '| data set | held out by | network alone, before | after | pipeline, before | after | s | pipeline, fine update alone | s |\n'
+printf '| data set | held out by | network alone, before | after | pipeline, before | after | s |'
+printf ' pipeline, fine update alone | s |\n'
 printf '| --- | --- | ---: | ---: | ---: | ---: | ---: | ---: | ---: |\n'
 row() { # <data set> <model name> <sequence> <benchmark data arguments...>
   local name="$1" model="$out/$2/$2-fine.pt" sequence="$3" adapted="$out/$2/$2-fine-$1.pt"
   local fineOnly="$out/$2/$2-fine-$1-fine-update-alone-$fineSteps.pt"
   shift 3
   local seconds="—" fineSeconds="—" start=$SECONDS # a resumed run's earlier adaptations have no time here
-  [[ -f "$adapted" ]] || { adapt "$model" "$sequence" "$adapted" --adaptationSteps "$steps"; seconds=$((SECONDS - start)); }
+  [[ -f "$adapted" ]] || { adapt "$model" "$sequence" "$adapted" --adaptationSteps "$steps"
+                           seconds=$((SECONDS - start)); }
   start=$SECONDS
   [[ -f "$fineOnly" ]] || { adapt "$model" "$sequence" "$fineOnly" --adaptationSteps 0 --fineUpdateAdaptationSteps \
-    "$fineSteps"; fineSeconds=$((SECONDS - start)); }
+                              "$fineSteps"
+                            fineSeconds=$((SECONDS - start)); }
   read -r networkBefore pipelineBefore <<< "$(benchmark "$model" "$@")"
   read -r networkAfter pipelineAfter <<< "$(benchmark "$adapted" "$@")"
   read -r _ pipelineFineOnly <<< "$(benchmark "$fineOnly" "$@")"

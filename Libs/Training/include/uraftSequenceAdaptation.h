@@ -20,7 +20,7 @@ struct AdaptationOptions
   int batchSize = 2;
   double learningRate = 1e-4; ///< peak of the one-cycle schedule: a quarter of training's, for a trained model
   int fineUpdateSteps = 0;              ///< AdaptFineUpdateToSequence's steps
-  int fineUpdatePairs = 96;             ///< known-motion pairs of the sequence's frames that the fine update learns from
+  int fineUpdatePairs = 96;             ///< known-motion pairs of the sequence's frames the fine update learns from
   double fineUpdateLearningRate = 1e-4; ///< start of the cosine decay: a fifth of the fine update's training
 };
 

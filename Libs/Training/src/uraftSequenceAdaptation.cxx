@@ -98,8 +98,9 @@ Model AdaptFineUpdateToSequence(const Model & model, const ImageSequence & seque
   training.learningRate = options.fineUpdateLearningRate;
   training.seed = options.seed;
   TrainFineUpdate(adapted.fineUpdate, ConcatenateFineUpdatePools(registered), {}, training, onStep);
-  adapted.metadata.trainingData += "; fine update adapted for " + std::to_string(options.fineUpdateSteps) + " steps to " +
-                                   std::to_string(options.fineUpdatePairs) + " known-motion pairs of the sequence";
+  adapted.metadata.trainingData += "; fine update adapted for " + std::to_string(options.fineUpdateSteps) +
+                                   " steps to " + std::to_string(options.fineUpdatePairs) +
+                                   " known-motion pairs of the sequence";
   return adapted;
 }
 

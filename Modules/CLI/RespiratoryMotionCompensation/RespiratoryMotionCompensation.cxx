@@ -71,18 +71,6 @@ std::string SpectrumTable(const Spectrum & spectrum)
   return csv.str();
 }
 
-/** --adaptationSteps (the network's unsupervised steps) and --fineUpdateAdaptationSteps (its fine update's, by
- *  default as many), and --seed. */
-AdaptationOptions Adaptation(const cli::Arguments & a)
-{
-  AdaptationOptions options;
-  options.steps = a.GetInt("adaptationSteps");
-  const int fineUpdateSteps = a.GetInt("fineUpdateAdaptationSteps");
-  options.fineUpdateSteps = fineUpdateSteps < 0 ? options.steps : fineUpdateSteps;
-  options.seed = static_cast<std::uint64_t>(a.GetInt("seed"));
-  return options;
-}
-
 /** A value of the residual, or "-" where the residual was not measured. */
 std::string Measured(const std::vector<double> & values, std::size_t i)
 {
@@ -129,6 +117,18 @@ void PrintSummary(const CompensationMeasures & r)
   }
   std::cout.unsetf(std::ios::floatfield);
   std::cout << std::flush;
+}
+
+/** --adaptationSteps (the network's unsupervised steps) and --fineUpdateAdaptationSteps (its fine update's, by
+ *  default as many), and --seed. */
+AdaptationOptions Adaptation(const cli::Arguments & a)
+{
+  AdaptationOptions options;
+  options.steps = a.GetInt("adaptationSteps");
+  const int fineUpdateSteps = a.GetInt("fineUpdateAdaptationSteps");
+  options.fineUpdateSteps = fineUpdateSteps < 0 ? options.steps : fineUpdateSteps;
+  options.seed = static_cast<std::uint64_t>(a.GetInt("seed"));
+  return options;
 }
 
 CompensationParameters Parameters(const cli::Arguments & a)

@@ -434,8 +434,9 @@ TEST_F(RespiratoryMotionCompensationCLI, TheFineUpdateIsAdaptedAloneWhereAskedAn
   EXPECT_NE(adapted.metadata.trainingData.find("fine update adapted for 2 steps"), std::string::npos);
 
   // The full model has no fine update: refused in one line, before any registration, and no model is written.
-  const Result refused = Run({ "--inputSequence", Path("input.igs.mha"), "--model", ShippedModelPath(ShippedFullModelFileName).string(),
-                               "--fineUpdateAdaptationSteps", "2", "--outputModel", Path("none.pt") });
+  const std::string full = ShippedModelPath(ShippedFullModelFileName).string();
+  const Result refused = Run({ "--inputSequence", Path("input.igs.mha"), "--model", full, "--fineUpdateAdaptationSteps",
+                               "2", "--outputModel", Path("none.pt") });
   EXPECT_NE(refused.exitCode, 0);
   EXPECT_NE(refused.err.find("the model has no fine update"), std::string::npos) << refused.err;
   EXPECT_FALSE(fs::exists(Path("none.pt")));
