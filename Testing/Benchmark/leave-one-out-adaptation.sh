@@ -59,17 +59,17 @@ adapt() { # <model> <sequence> <adapted model> <adaptation arguments...>
   [[ -f "$3" ]] || "$bin/RespiratoryMotionCompensation" --inputSequence "$2" --model "$1" "${@:4}" \
     --seed 1 --threads 2 --skipResidual --outputModel "$3" --outputTable "${3%.pt}-table.csv" > "${3%.pt}.log"
 }
-benchmark() { # <model> <benchmark data arguments...>: prints "network-alone-EPE pipeline-EPE"
-  local model="$1" folder
-  shift
+benchmark() { # <"network pipeline" or one of them> <model> <benchmark data arguments...>: prints each mode's EPE
+  local modes="$1" model="$2" folder
+  shift 2
   folder="$out/benchmark-$(basename "${model%.pt}")-$(echo "$*" | md5sum | head -c 8)"
-  for mode in network pipeline; do
+  for mode in $modes; do
     local refinement=()
     [[ $mode == network ]] && refinement=(--fieldRefinement none --skipFineUpdate --residualPasses 0)
     [[ -f "$folder-$mode/benchmark.csv" ]] || "$bin/URAFTBenchmark" --outputDirectory "$folder-$mode" --model "$model" \
       --methods uraftSmall --memoryCurve=false --threads 2 "${refinement[@]}" "$@" > "$folder-$mode.log"
   done
-  for mode in network pipeline; do
+  for mode in $modes; do
     awk -F, 'NR > 1 && $1 == "uraftSmall" { printf "%s ", $8; exit }' "$folder-$mode/benchmark.csv"
   done
 }
@@ -88,9 +88,9 @@ row() { # <data set> <model name> <sequence> <benchmark data arguments...>
   [[ -f "$fineOnly" ]] || { adapt "$model" "$sequence" "$fineOnly" --adaptationSteps 0 --fineUpdateAdaptationSteps \
                               "$fineSteps"
                             fineSeconds=$((SECONDS - start)); }
-  read -r networkBefore pipelineBefore <<< "$(benchmark "$model" "$@")"
-  read -r networkAfter pipelineAfter <<< "$(benchmark "$adapted" "$@")"
-  read -r _ pipelineFineOnly <<< "$(benchmark "$fineOnly" "$@")"
+  read -r networkBefore pipelineBefore <<< "$(benchmark "network pipeline" "$model" "$@")"
+  read -r networkAfter pipelineAfter <<< "$(benchmark "network pipeline" "$adapted" "$@")"
+  read -r pipelineFineOnly <<< "$(benchmark pipeline "$fineOnly" "$@")"
   printf '| %s | %s | %s | %s | %s | %s | %s | %s | %s |\n' "$name" "$(basename "$model")" "$networkBefore" \
     "$networkAfter" "$pipelineBefore" "$pipelineAfter" "$seconds" "$pipelineFineOnly" "$fineSeconds"
 }

@@ -38,16 +38,22 @@ Model SmallNetwork()
   return model;
 }
 
-/** Largest absolute difference between the two models' parameters. */
-double Difference(const Model & a, const Model & b)
+/** Largest absolute difference between the parameters of two modules of one architecture. */
+double Difference(const torch::nn::Module & a, const torch::nn::Module & b)
 {
-  const auto parameters = b.network->named_parameters();
+  const auto parameters = b.named_parameters();
   double largest = 0.0;
-  for (const auto & parameter : a.network->named_parameters())
+  for (const auto & parameter : a.named_parameters())
   {
     largest = std::max(largest, (parameter.value() - parameters[parameter.key()]).abs().max().item<double>());
   }
   return largest;
+}
+
+/** Largest absolute difference between the two models' network parameters. */
+double Difference(const Model & a, const Model & b)
+{
+  return Difference(*a.network, *b.network);
 }
 
 /** The unsupervised loss (1 - MS-SSIM plus smoothness) of `model` over the sequence's consecutive whole frames. */
@@ -64,18 +70,6 @@ double TargetLoss(Model model, const ImageSequence & sequence)
     total += DirectionalLoss({ flows.back() }, fixed, moving, UnsupervisedLossOptions{}).total.item<double>();
   }
   return total / static_cast<double>(sequence.frames.size() - 1);
-}
-
-/** Largest absolute difference between two fine updates' parameters. */
-double Difference(const FineUpdateBlock & a, const FineUpdateBlock & b)
-{
-  const auto parameters = b->named_parameters();
-  double largest = 0.0;
-  for (const auto & parameter : a->named_parameters())
-  {
-    largest = std::max(largest, (parameter.value() - parameters[parameter.key()]).abs().max().item<double>());
-  }
-  return largest;
 }
 
 /** The fine update's mean error (px) on known-motion pairs of the sequence that the adaptation never drew. */
@@ -112,9 +106,9 @@ TEST(SequenceAdaptation, FineUpdateLearnsTheSequencesKnownMotionOnACopy)
   const Model first =
     AdaptFineUpdateToSequence(model, sequence, options, [&](const FineUpdateTrainingProgress &) { ++steps; });
   EXPECT_EQ(steps, 40);
-  EXPECT_EQ(Difference(model.fineUpdate, untouched.fineUpdate), 0.0); // the model given is left as it is
-  EXPECT_EQ(Difference(model, first), 0.0);                           // the network learns nothing here
-  EXPECT_EQ(Difference(first.fineUpdate, AdaptFineUpdateToSequence(model, sequence, options).fineUpdate), 0.0);
+  EXPECT_EQ(Difference(*model.fineUpdate, *untouched.fineUpdate), 0.0); // the model given is left as it is
+  EXPECT_EQ(Difference(model, first), 0.0);                             // the network learns nothing here
+  EXPECT_EQ(Difference(*first.fineUpdate, *AdaptFineUpdateToSequence(model, sequence, options).fineUpdate), 0.0);
   const double before = FineUpdateErrorOnNewPairs(model, sequence);
   const double after = FineUpdateErrorOnNewPairs(first, sequence);
   std::cout << "fine update on new known-motion pairs of the sequence: " << before << " -> " << after << " px\n";

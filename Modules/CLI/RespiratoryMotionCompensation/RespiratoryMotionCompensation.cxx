@@ -221,13 +221,13 @@ ImageSequence AdaptationFrames(const FrameSource & source)
 /** The adaptation: a copy of the model fine-tuned on the sequence's own frames (the network by the unsupervised
  *  loss, then its fine update, where it has one, on the frames warped by known fields), which compensates it (and
  *  is written with --outputModel); the model file is only read. */
-void AdaptModel(const cli::Arguments & a, const FrameSource & source, CompensationParameters & p)
+void AdaptModel(const cli::Arguments & a, const AdaptationOptions & options, const FrameSource & source,
+                CompensationParameters & p)
 {
   const ImageSequence sequence = AdaptationFrames(source);
   const URAFTSettings & uraft = p.registration.uraft;
   const Model model =
     LoadModel(uraft.modelFileName.empty() ? DefaultModelPath() : std::filesystem::path(uraft.modelFileName));
-  const AdaptationOptions options = Adaptation(a);
   if (!model.fineUpdate && a.GetInt("fineUpdateAdaptationSteps") > 0)
   {
     throw cli::UsageError("--fineUpdateAdaptationSteps: the model has no fine update");
@@ -332,7 +332,7 @@ int main(int argc, char * argv[])
     CheckCompensationInput(source, parameters); // before an adaptation of minutes
     if (const AdaptationOptions adaptation = Adaptation(a); adaptation.steps > 0 || adaptation.fineUpdateSteps > 0)
     {
-      AdaptModel(a, source, parameters);
+      AdaptModel(a, adaptation, source, parameters);
     }
     progress.Progress(0.02);
 
