@@ -17,17 +17,22 @@ struct AdaptationOptions
 {
   int steps = 0;
   std::uint64_t seed = 1;
-  int batchSize = 2;
+  int batchSize = 2; ///< pairs of 128-pixel crops in a batch of frame pairs (a known-motion batch is one pair)
   double learningRate = 1e-4; ///< peak of the one-cycle schedule: a quarter of training's, for a trained model
+  /** Share of the network's batches that are known-motion pairs of the sequence's frames (as the fine update's),
+   *  learned from their known field as well as without it; the rest are pairs of its frames, unsupervised. */
+  double knownMotionShare = 0.75;
   int fineUpdateSteps = 0;              ///< AdaptFineUpdateToSequence's steps
   int fineUpdatePairs = 96;             ///< known-motion pairs of the sequence's frames the fine update learns from
   double fineUpdateLearningRate = 1e-4; ///< start of the cosine decay: a fifth of the fine update's training
 };
 
-/** A copy of `model` fine-tuned for options.steps on pairs of the sequence's own frames (random gaps and crops, as
- *  URAFTTrain's recorded pairs) with the unsupervised loss of TrainingOptions; `model` itself is left as it is. The
- *  same seed and thread count give the same copy. `onStep` runs after every step. Throws std::invalid_argument
- *  for a sequence without two frames of at least 64 pixels a side. */
+/** A copy of `model` fine-tuned for options.steps with the unsupervised loss of TrainingOptions, at the model's own
+ *  iterations: on pairs of the sequence's frames (random gaps and crops, as URAFTTrain's recorded pairs) and, for
+ *  options.knownMotionShare of the batches, on its frames warped by known fields (MakeKnownMotionPairSource), whose
+ *  field is learned as well (TrainingOptions::knownFlowWeight); `model` itself is left as it is. The same seed and
+ *  thread count give the same copy. `onStep` runs after every step. Throws std::invalid_argument for a sequence
+ *  without two frames of at least 64 pixels a side. */
 Model AdaptToSequence(const Model & model, const ImageSequence & sequence, const AdaptationOptions & options,
                       const std::function<void(const TrainingProgress &)> & onStep = {});
 

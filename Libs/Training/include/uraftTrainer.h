@@ -45,6 +45,10 @@ struct TrainingOptions
   /** Multiplicative noise of each image of a warp pair, standing in for the speckle decorrelation of real motion
    *  (the batches' own speckle augmentation is much weaker). */
   double warpPairSpeckle = 0.25;
+  /** Batches that carry a true flow (known-motion pairs of recorded frames: the correspondence comes from a known
+   *  warp, not from labels) add RAFT's L1 sequence loss against it, of this weight, to the unsupervised loss; 0
+   *  leaves them unsupervised. */
+  double knownFlowWeight = 0.0;
   UnsupervisedLossOptions loss;
   AugmentationOptions augmentation;
   /** Terms kept for the runs that used them, not part of the current recipe (Docs/Training.md). */
@@ -77,7 +81,7 @@ struct TrainingProgress
   double similarity = 0.0; ///< 1 - MS-SSIM of the fixed image (final iteration)
   double smoothness = 0.0;
   double featureMatching = 0.0; ///< FeatureMatchingLoss on the warp pairs (0 when they are not used)
-  double warpFlowError = 0.0;   ///< L1 sequence loss of the flow on the warp pairs, pixels (0 when not used)
+  double warpFlowError = 0.0;   ///< L1 sequence loss of the flow on the warp pairs, else on a labelled batch (px)
   double learningRate = 0.0;
   double validationEPE = -1.0; ///< pixels; negative when not validated at this step
   double seconds = 0.0;        ///< since the start of this run

@@ -42,13 +42,26 @@ Model AdaptToSequence(const Model & model, const ImageSequence & sequence, const
   {
     throw std::invalid_argument("adaptation needs a sequence of at least two frames");
   }
-  SequencePairOptions pairs;
-  pairs.size = PairSize(sequence, 128);
-  pairs.batchSize = options.batchSize;
-  pairs.maximumDownsampling = 1.0;
+  std::vector<std::pair<SampleSource, double>> sources;
+  if (options.knownMotionShare < 1.0)
+  {
+    SequencePairOptions pairs;
+    pairs.size = PairSize(sequence, 128);
+    pairs.batchSize = options.batchSize;
+    pairs.maximumDownsampling = 1.0;
+    sources.emplace_back(MakeSequencePairSource({ sequence }, pairs), 1.0 - options.knownMotionShare);
+  }
+  if (options.knownMotionShare > 0.0)
+  {
+    KnownMotionPairOptions known; // as AdaptFineUpdateToSequence's: the whole imaged area, as it is registered
+    known.size = PairSize(sequence, 256);
+    sources.emplace_back(MakeKnownMotionPairSource({ sequence }, known), options.knownMotionShare);
+  }
 
   TrainingOptions training;
   training.steps = options.steps;
+  training.knownFlowWeight = 1.0;
+  training.iterations = std::max(1, model.metadata.iterations); // the iterations it registers with
   training.learningRate = options.learningRate;
   training.seed = options.seed;
   training.validationInterval = 0;
@@ -56,7 +69,7 @@ Model AdaptToSequence(const Model & model, const ImageSequence & sequence, const
   torch::manual_seed(options.seed);
   Model adapted = CloneModel(model);
   adapted.network->train();
-  Trainer trainer(adapted, training, MakeSequencePairSource({ sequence }, pairs), {});
+  Trainer trainer(adapted, training, MixSources(std::move(sources)), {});
   trainer.Run(onStep);
   adapted = trainer.GetModel();
   adapted.network->eval();

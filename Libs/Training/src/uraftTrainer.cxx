@@ -243,6 +243,12 @@ Trainer::Step(const TrainingSample & raw)
     auto cycle = DirectionalLoss(backward.flows, moving, fixedPrime, m_Options.loss);
     value.total = 0.5 * (value.total + cycle.total);
   }
+  if (m_Options.knownFlowWeight > 0.0 && sample.trueFlow.defined())
+  {
+    const auto error = SequenceFlowError(forward.flows, sample.trueFlow.to(m_Options.device), m_Options.loss.gamma);
+    value.warpFlowError = error.item<double>();
+    value.total = value.total + m_Options.knownFlowWeight * error;
+  }
   if (m_Options.experimental.featureMatchingWeight > 0.0 || m_Options.warpFlowWeight > 0.0)
   {
     AddWarpPairTerms(raw.fixed, value);

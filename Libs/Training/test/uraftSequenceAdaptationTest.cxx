@@ -72,6 +72,30 @@ double TargetLoss(Model model, const ImageSequence & sequence)
   return total / static_cast<double>(sequence.frames.size() - 1);
 }
 
+/** The network's mean end-point error (px) at its own iterations on known-motion pairs of the sequence that the
+ *  adaptation never drew. */
+double NetworkErrorOnNewPairs(Model model, const ImageSequence & sequence)
+{
+  torch::NoGradGuard noGrad;
+  model.network->eval();
+  KnownMotionPairOptions known;
+  known.size = 64;
+  const SampleSource pairs = MakeKnownMotionPairSource({ sequence }, known);
+  std::mt19937_64 random(12345);
+  double total = 0.0;
+  const int count = 8;
+  for (int i = 0; i < count; ++i)
+  {
+    const TrainingSample pair = pairs(random);
+    const auto flow = model.network
+                        ->forward(NormalizeIntensity(pair.fixed), NormalizeIntensity(pair.moving),
+                                  model.metadata.iterations, {}, false)
+                        .flows.back();
+    total += (flow - pair.trueFlow).norm(2, 1).mean().item<double>();
+  }
+  return total / count;
+}
+
 /** The fine update's mean error (px) on known-motion pairs of the sequence that the adaptation never drew. */
 double FineUpdateErrorOnNewPairs(const Model & model, const ImageSequence & sequence)
 {
@@ -113,6 +137,20 @@ TEST(SequenceAdaptation, FineUpdateLearnsTheSequencesKnownMotionOnACopy)
   const double after = FineUpdateErrorOnNewPairs(first, sequence);
   std::cout << "fine update on new known-motion pairs of the sequence: " << before << " -> " << after << " px\n";
   EXPECT_LT(after, 0.95 * before) << "before " << before << " px, after " << after << " px";
+}
+
+TEST(SequenceAdaptation, NetworkLearnsTheSequencesKnownMotion)
+{
+  at::set_num_threads(2);
+  const ImageSequence sequence = Breathing();
+  const Model model = LoadModel(DefaultModelPath());
+  AdaptationOptions options;
+  options.steps = 20;
+  options.seed = 7;
+  const double before = NetworkErrorOnNewPairs(model, sequence);
+  const double after = NetworkErrorOnNewPairs(AdaptToSequence(model, sequence, options), sequence);
+  std::cout << "network on new known-motion pairs of the sequence: " << before << " -> " << after << " px\n";
+  EXPECT_LT(after, 0.9 * before) << "before " << before << " px, after " << after << " px";
 }
 
 TEST(SequenceAdaptation, LowersTheUnsupervisedLossOnItsTarget)

@@ -113,6 +113,23 @@ TEST(Trainer, WarpFlowTermTeachesTheFlowOfWarpPairsAtEveryScaleAndFromWarmStarts
   ExpectFallsByAFifth(RunOnOneSample(options, &TrainingProgress::warpFlowError), 8);
 }
 
+TEST(Trainer, KnownFlowTermTeachesTheFlowOfLabelledBatchesAndOnlyOfThem)
+{
+  TrainingOptions options = ShortRunOptions();
+  options.knownFlowWeight = 1.0;
+  ExpectFallsByAFifth(RunOnOneSample(options, &TrainingProgress::warpFlowError), 5);
+
+  torch::manual_seed(4);
+  Model model;
+  model.network = RAFT(RAFTConfiguration::For(RAFTVariant::Small));
+  std::mt19937_64 random(9);
+  TrainingSample unlabelled = ShiftedTexture(random);
+  unlabelled.trueFlow = torch::Tensor();
+  options.steps = 1;
+  Trainer trainer(model, options, [&](std::mt19937_64 &) { return unlabelled; }, {});
+  EXPECT_EQ(trainer.Step(unlabelled).warpFlowError, 0.0); // nothing to learn the flow from
+}
+
 TEST(Trainer, ResumesFromItsCheckpoint)
 {
   at::set_num_threads(2);

@@ -119,7 +119,7 @@ void PrintSummary(const CompensationMeasures & r)
   std::cout << std::flush;
 }
 
-/** --adaptationSteps (the network's unsupervised steps) and --fineUpdateAdaptationSteps (its fine update's, by
+/** --adaptationSteps (the network's steps) and --fineUpdateAdaptationSteps (its fine update's, by
  *  default as many), and --seed. */
 AdaptationOptions Adaptation(const cli::Arguments & a)
 {
@@ -218,9 +218,9 @@ ImageSequence AdaptationFrames(const FrameSource & source)
   return frames;
 }
 
-/** The adaptation: a copy of the model fine-tuned on the sequence's own frames (the network by the unsupervised
- *  loss, then its fine update, where it has one, on the frames warped by known fields), which compensates it (and
- *  is written with --outputModel); the model file is only read. */
+/** The adaptation: a copy of the model fine-tuned on the sequence's own frames (the network, then its fine update
+ *  where it has one: AdaptToSequence, AdaptFineUpdateToSequence), which compensates it (and is written with
+ *  --outputModel); the model file is only read. */
 void AdaptModel(const cli::Arguments & a, const AdaptationOptions & options, const FrameSource & source,
                 CompensationParameters & p)
 {

@@ -301,7 +301,7 @@
     <integer>
       <name>adaptationSteps</name>
       <label>Adaptation steps</label>
-      <description><![CDATA[uraft: fine-tune a copy of the model for this many steps on the sequence's own frames (the network on pairs of frames with the unsupervised training loss, then its fine update, where it has one, on frames warped by known fields), then compensate with it; 0 (the default) uses the model as it is. The model file is never changed.]]></description>
+      <description><![CDATA[uraft: fine-tune a copy of the model for this many steps on the sequence's own frames (the network with the unsupervised training loss on pairs of frames and on frames warped by known fields, whose field it also learns; then its fine update, where it has one, on such warped frames), then compensate with it; 0 (the default) uses the model as it is. The model file is never changed.]]></description>
       <longflag>adaptationSteps</longflag>
       <default>0</default>
       <constraints>
