@@ -141,7 +141,7 @@ TEST(SequenceAdaptation, FineUpdateLearnsTheSequencesKnownMotionOnACopy)
 
 TEST(SequenceAdaptation, NetworkLearnsTheSequencesKnownMotion)
 {
-  at::set_num_threads(2);
+  at::set_num_threads(1); // two threads beside another test's slow both down many times over
   const ImageSequence sequence = Breathing();
   const Model model = LoadModel(DefaultModelPath());
   AdaptationOptions options;
