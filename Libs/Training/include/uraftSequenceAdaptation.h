@@ -32,7 +32,7 @@ struct AdaptationOptions
  *  options.knownMotionShare of the batches, on its frames warped by known fields (MakeKnownMotionPairSource), whose
  *  field is learned as well (TrainingOptions::knownFlowWeight); `model` itself is left as it is. The same seed and
  *  thread count give the same copy. `onStep` runs after every step. Throws std::invalid_argument for a sequence
- *  without two frames of at least 64 pixels a side. */
+ *  without two frames of at least 64 pixels a side, or a share outside [0, 1]. */
 Model AdaptToSequence(const Model & model, const ImageSequence & sequence, const AdaptationOptions & options,
                       const std::function<void(const TrainingProgress &)> & onStep = {});
 

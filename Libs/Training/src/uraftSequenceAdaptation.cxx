@@ -42,6 +42,10 @@ Model AdaptToSequence(const Model & model, const ImageSequence & sequence, const
   {
     throw std::invalid_argument("adaptation needs a sequence of at least two frames");
   }
+  if (!(options.knownMotionShare >= 0.0 && options.knownMotionShare <= 1.0))
+  {
+    throw std::invalid_argument("the share of known-motion batches must lie in [0, 1]");
+  }
   std::vector<std::pair<SampleSource, double>> sources;
   if (options.knownMotionShare < 1.0)
   {

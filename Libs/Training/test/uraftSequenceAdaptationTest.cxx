@@ -200,5 +200,8 @@ TEST(SequenceAdaptation, RefusesWhatItCannotAdaptTo)
   single.frames.push_back(sequence.frames.front());
   single.timestamps.push_back(0.0);
   EXPECT_THROW(AdaptToSequence(SmallNetwork(), single, options), std::invalid_argument);
+  AdaptationOptions share = options;
+  share.knownMotionShare = 1.5;
+  EXPECT_THROW(AdaptToSequence(SmallNetwork(), sequence, share), std::invalid_argument);
   EXPECT_THROW(AdaptFineUpdateToSequence(SmallNetwork(), sequence, options), std::invalid_argument); // none to adapt
 }
