@@ -29,6 +29,15 @@ int64_t PairSize(const ImageSequence & sequence, int64_t largest)
   return side;
 }
 
+/** The known-motion pairs both parts adapt on: the sequence's whole imaged area at up to 256 pixels, as
+ *  URAFTTrainFineUpdate's recorded pairs and as the pipeline registers it. */
+KnownMotionPairOptions KnownMotionPairsOf(const ImageSequence & sequence)
+{
+  KnownMotionPairOptions known;
+  known.size = PairSize(sequence, 256);
+  return known;
+}
+
 } // namespace
 
 Model AdaptToSequence(const Model & model, const ImageSequence & sequence, const AdaptationOptions & options,
@@ -57,9 +66,8 @@ Model AdaptToSequence(const Model & model, const ImageSequence & sequence, const
   }
   if (options.knownMotionShare > 0.0)
   {
-    KnownMotionPairOptions known; // as AdaptFineUpdateToSequence's: the whole imaged area, as it is registered
-    known.size = PairSize(sequence, 256);
-    sources.emplace_back(MakeKnownMotionPairSource({ sequence }, known), options.knownMotionShare);
+    sources.emplace_back(MakeKnownMotionPairSource({ sequence }, KnownMotionPairsOf(sequence)),
+                         options.knownMotionShare);
   }
 
   TrainingOptions training;
@@ -94,8 +102,7 @@ Model AdaptFineUpdateToSequence(const Model & model, const ImageSequence & seque
   {
     throw std::invalid_argument("the fine update's adaptation needs at least one step");
   }
-  KnownMotionPairOptions known; // as URAFTTrainFineUpdate's recorded pairs
-  known.size = PairSize(sequence, 256);
+  const KnownMotionPairOptions known = KnownMotionPairsOf(sequence);
   const SampleSource pairs = MakeKnownMotionPairSource({ sequence }, known);
 
   torch::manual_seed(options.seed);

@@ -72,42 +72,48 @@ double TargetLoss(Model model, const ImageSequence & sequence)
   return total / static_cast<double>(sequence.frames.size() - 1);
 }
 
+/** Eight known-motion pairs of the sequence (64 px) from a generator of their own, not the adaptation's seed. */
+std::vector<TrainingSample> NewKnownMotionPairs(const ImageSequence & sequence)
+{
+  KnownMotionPairOptions known;
+  known.size = 64;
+  const SampleSource pairs = MakeKnownMotionPairSource({ sequence }, known);
+  std::mt19937_64 random(12345);
+  std::vector<TrainingSample> drawn;
+  for (int i = 0; i < 8; ++i)
+  {
+    drawn.push_back(pairs(random));
+  }
+  return drawn;
+}
+
 /** The network's mean end-point error (px) at its own iterations on known-motion pairs of the sequence that the
  *  adaptation never drew. */
 double NetworkErrorOnNewPairs(Model model, const ImageSequence & sequence)
 {
   torch::NoGradGuard noGrad;
   model.network->eval();
-  KnownMotionPairOptions known;
-  known.size = 64;
-  const SampleSource pairs = MakeKnownMotionPairSource({ sequence }, known);
-  std::mt19937_64 random(12345);
+  const std::vector<TrainingSample> pairs = NewKnownMotionPairs(sequence);
   double total = 0.0;
-  const int count = 8;
-  for (int i = 0; i < count; ++i)
+  for (const TrainingSample & pair : pairs)
   {
-    const TrainingSample pair = pairs(random);
     const auto flow = model.network
                         ->forward(NormalizeIntensity(pair.fixed), NormalizeIntensity(pair.moving),
                                   model.metadata.iterations, {}, false)
                         .flows.back();
     total += (flow - pair.trueFlow).norm(2, 1).mean().item<double>();
   }
-  return total / count;
+  return total / static_cast<double>(pairs.size());
 }
 
 /** The fine update's mean error (px) on known-motion pairs of the sequence that the adaptation never drew. */
 double FineUpdateErrorOnNewPairs(const Model & model, const ImageSequence & sequence)
 {
-  KnownMotionPairOptions known;
-  known.size = 64;
-  const SampleSource pairs = MakeKnownMotionPairSource({ sequence }, known);
-  std::mt19937_64 random(12345);
   FlowEstimator network(model);
   std::vector<FineUpdatePool> registered;
-  for (int i = 0; i < 8; ++i)
+  for (const TrainingSample & pair : NewKnownMotionPairs(sequence))
   {
-    registered.push_back(RegisterForFineUpdate(network, pairs(random)));
+    registered.push_back(RegisterForFineUpdate(network, pair));
   }
   FineUpdateBlock block = model.fineUpdate;
   return FineUpdateError(block, ConcatenateFineUpdatePools(registered), model.metadata.fineUpdateIterations);
