@@ -14,11 +14,12 @@ namespace uraft
  *  that gain does not matter), their absolute difference, log(1 + |d|) of the forward-backward mismatch
  *  d(x) = u_f(x) + u_b(x + u_f(x)), whether x + u_f(x) stays in the image, log(1 + |u_f|), and the fixed image's
  *  texture: the log of its local variance (Gaussian window of 3 pixels) over the image's median one, which a
- *  convolution alone cannot know; and log(1 + |u_f - G * u_f|), G a Gaussian of 9 pixels, the field's roughness.
+ *  convolution alone cannot know; log(1 + |u_f - G * u_f|), G a Gaussian of 9 pixels, the field's roughness; and
+ *  log(1 + the distance in pixels to the nearest echo), in 8-pixel steps, which no receptive field bounds.
  *  Images (N, 1, H, W); flows (N, 2, H, W) in pixels, fixed(x) ~ moving(x + u_f(x)), u_b of the swapped pair. */
 torch::Tensor ConfidenceEvidence(const torch::Tensor & fixed, const torch::Tensor & moving, const torch::Tensor & forward,
                                  const torch::Tensor & backward);
-inline constexpr int64_t ConfidenceEvidenceChannels = 8;
+inline constexpr int64_t ConfidenceEvidenceChannels = 9;
 
 /** A learned per-pixel error scale, as SEA-RAFT's (Wang et al. 2024): from the evidence of a registration, the
  *  expected end-point error b(x) > 0 in pixels, the scale of an exponential law of the error, trained by its

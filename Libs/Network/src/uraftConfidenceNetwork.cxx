@@ -5,6 +5,7 @@
 
 #include <torch/serialize.h>
 
+#include <algorithm>
 #include <stdexcept>
 
 namespace uraft
@@ -14,7 +15,7 @@ namespace
 
 constexpr const char * FormatKey = "uraft.format";
 constexpr const char * FormatName = "U-RAFT confidence model";
-constexpr int64_t FormatVersion = 3; // 2: the coarse path; 3: the field's roughness
+constexpr int64_t FormatVersion = 4; // 2: the coarse path; 3: the field's roughness; 4: the echoes' distance
 constexpr int64_t CoarseFactor = 8;
 constexpr int64_t Width = 24;
 
@@ -43,15 +44,45 @@ Blurred(const torch::Tensor & images, double sigma)
                    F::Conv2dFuncOptions().groups(channels));
 }
 
+/** Variance of a standardised image in a Gaussian window of 3 pixels. */
+torch::Tensor
+LocalVariance(const torch::Tensor & standardised)
+{
+  const auto mean = Blurred(standardised, 3.0);
+  return (Blurred(standardised * standardised, 3.0) - mean * mean).clamp_min(0.0);
+}
+
 /** log of the local variance over the image's median local variance, bounded: how much texture a pixel has for its
  *  image, which a convolution alone cannot tell. */
 torch::Tensor
-RelativeTexture(const torch::Tensor & standardised)
+RelativeTexture(const torch::Tensor & variance)
 {
-  const auto mean = Blurred(standardised, 3.0);
-  const auto variance = (Blurred(standardised * standardised, 3.0) - mean * mean).clamp_min(0.0);
   const auto median = std::get<0>(variance.flatten(1).median(1)).view({ -1, 1, 1, 1 });
   return torch::log((variance + 1e-6) / (median + 1e-6)).clamp(-8.0, 4.0);
+}
+
+/** Chessboard distance in pixels, in steps of CoarseFactor, from each pixel to the nearest block holding an echo: a
+ *  local standard deviation above about 3 % of the image's. Echo-free water or shadow can be wider than any receptive
+ *  field, and a field's error there grows with the distance from the echoes it is interpolated from. An image
+ *  without an echo is as far as its size. */
+torch::Tensor
+EchoDistance(const torch::Tensor & variance)
+{
+  namespace F = torch::nn::functional;
+  auto reached = F::max_pool2d((variance > 1e-3).to(torch::kFloat),
+                               F::MaxPool2dFuncOptions(CoarseFactor).ceil_mode(true));
+  auto steps = torch::zeros_like(reached);
+  const auto most = std::max(reached.size(2), reached.size(3));
+  for (int64_t step = 0; step < most && reached.min().item<float>() < 0.5f; ++step)
+  {
+    steps += 1.0 - reached;
+    reached = F::max_pool2d(reached, F::MaxPool2dFuncOptions(3).stride(1).padding(1));
+  }
+  return F::interpolate(static_cast<double>(CoarseFactor) * steps,
+                        F::InterpolateFuncOptions()
+                          .size(std::vector<int64_t>{ variance.size(2), variance.size(3) })
+                          .mode(torch::kBilinear)
+                          .align_corners(false));
 }
 
 /** |u - G * u|, G a Gaussian of 9 pixels: how far a field departs from its own smooth version, where a smooth
@@ -84,10 +115,11 @@ ConfidenceEvidence(const torch::Tensor & fixed, const torch::Tensor & moving, co
   const auto fixedImage = Standardised(fixed.to(torch::kFloat));
   const auto warped = WarpImage(Standardised(moving.to(torch::kFloat)), forward);
   const auto mismatch = forward + WarpImage(backward, forward);
+  const auto variance = LocalVariance(fixedImage);
   return torch::cat({ fixedImage, warped, (fixedImage - warped).abs(),
                       torch::log1p(mismatch.pow(2).sum(1, true).sqrt()), InsideFrameMask(forward).to(torch::kFloat),
-                      torch::log1p(forward.pow(2).sum(1, true).sqrt()), RelativeTexture(fixedImage),
-                      torch::log1p(Roughness(forward.to(torch::kFloat))) },
+                      torch::log1p(forward.pow(2).sum(1, true).sqrt()), RelativeTexture(variance),
+                      torch::log1p(Roughness(forward.to(torch::kFloat))), torch::log1p(EchoDistance(variance)) },
                     1);
 }
 

@@ -61,6 +61,31 @@ TEST(ConfidenceEvidence, TellsEchoFreeRegionsFromTexturedOnes)
   EXPECT_LT((brighter - texture).abs().max().item<double>(), 1e-3); // blind to gain
 }
 
+TEST(ConfidenceEvidence, KnowsHowFarTheEchoesAreBeyondAnyReceptiveField)
+{
+  // Water, as in a tank: zero but for a bright line along the top rows of a tall image.
+  auto image = torch::zeros({ 1, 1, 320, 64 });
+  image.slice(2, 4, 8).fill_(150.0);
+  const auto zero = torch::zeros({ 1, 2, 320, 64 });
+  const auto distance = torch::expm1(ConfidenceEvidence(image, image, zero, zero)[0][8]).mean(1); // per row, px
+  EXPECT_LT(distance[6].item<double>(), 1.0);
+  // From the edge of the line's texture window (the blur reaches some 16 rows), in 8-pixel steps.
+  EXPECT_GT(distance[64].item<double>(), 32.0);
+  EXPECT_LT(distance[64].item<double>(), 64.0);
+  for (const int64_t row : { 160, 300 })
+  {
+    EXPECT_NEAR((distance[row] - distance[64]).item<double>(), static_cast<double>(row - 64), 8.0) << "row " << row;
+  }
+  const auto brighter = ConfidenceEvidence(image * 3.0, image * 3.0, zero, zero)[0][8];
+  EXPECT_LT((brighter - ConfidenceEvidence(image, image, zero, zero)[0][8]).abs().max().item<double>(), 1e-5);
+  // Speckle everywhere: an echo at every pixel. No echo at all: as far as the image is.
+  const auto still = torch::zeros({ 1, 2, 64, 64 });
+  const auto textured = Texture(64);
+  EXPECT_EQ(ConfidenceEvidence(textured, textured, still, still)[0][8].max().item<double>(), 0.0);
+  const auto flat = torch::full({ 1, 1, 64, 64 }, 30.0);
+  EXPECT_GE(torch::expm1(ConfidenceEvidence(flat, flat, still, still)[0][8]).min().item<double>(), 63.0);
+}
+
 TEST(ConfidenceEvidence, IsBlindToGainAndSeesTheMismatchAndTheFrame)
 {
   const auto image = Texture();
