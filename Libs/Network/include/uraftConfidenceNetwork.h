@@ -26,7 +26,7 @@ inline constexpr int64_t ConfidenceEvidenceChannels = 9;
  *  negative log-likelihood (uraft::ExpectedErrorLoss) on pairs with a known answer. Two paths, joined by a 1 x 1
  *  convolution: four 3 x 3 convolutions dilated 1, 2, 4 and 8 at full resolution (a receptive field of 31 pixels),
  *  and three dilated 1, 2 and 4 on the evidence averaged over 8 x 8 blocks, upsampled (about 128 pixels), so that a
- *  pixel in a wide echo-free region knows how far the echoes are. About 29 k parameters. */
+ *  pixel in an echo-free region sees the echoes around it. About 29 k parameters. */
 class ConfidenceNetworkImpl : public torch::nn::Module
 {
 public:
