@@ -67,7 +67,8 @@ TEST(ConfidenceEvidence, KnowsHowFarTheEchoesAreBeyondAnyReceptiveField)
   auto image = torch::zeros({ 1, 1, 320, 64 });
   image.slice(2, 4, 8).fill_(150.0);
   const auto zero = torch::zeros({ 1, 2, 320, 64 });
-  const auto distance = torch::expm1(ConfidenceEvidence(image, image, zero, zero)[0][8]).mean(1); // per row, px
+  const auto channel = ConfidenceEvidence(image, image, zero, zero)[0][8];
+  const auto distance = torch::expm1(channel).mean(1); // per row, px
   EXPECT_LT(distance[6].item<double>(), 1.0);
   // From the edge of the line's texture window (the blur reaches some 16 rows), in 8-pixel steps.
   EXPECT_GT(distance[64].item<double>(), 32.0);
@@ -77,7 +78,7 @@ TEST(ConfidenceEvidence, KnowsHowFarTheEchoesAreBeyondAnyReceptiveField)
     EXPECT_NEAR((distance[row] - distance[64]).item<double>(), static_cast<double>(row - 64), 8.0) << "row " << row;
   }
   const auto brighter = ConfidenceEvidence(image * 3.0, image * 3.0, zero, zero)[0][8];
-  EXPECT_LT((brighter - ConfidenceEvidence(image, image, zero, zero)[0][8]).abs().max().item<double>(), 1e-5);
+  EXPECT_LT((brighter - channel).abs().max().item<double>(), 1e-5);
   // Speckle everywhere: an echo at every pixel. No echo at all: as far as the image is.
   const auto still = torch::zeros({ 1, 2, 64, 64 });
   const auto textured = Texture(64);
