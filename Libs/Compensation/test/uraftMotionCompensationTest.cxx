@@ -204,7 +204,7 @@ TEST(MotionCompensation, ModelQualityURAFTNetworkAloneBeatsItsUntrainedControl)
   const double untrained = 1.0 - residual / motion;
   std::cout << "lung, network alone: " << 100.0 * shipped << " % of the true motion removed, untrained "
             << 100.0 * untrained << " %" << std::endl;
-  EXPECT_GT(shipped, 0.8); // today's 85.4 %
+  EXPECT_GT(shipped, 0.8); // today's 86.5 %
   EXPECT_GT(shipped, untrained + 0.3) << "the untrained network does nearly as well";
 }
 

@@ -267,7 +267,7 @@ TEST(URAFTModelQuality, IdentityPairWithoutTheCalibrationGivesASmallField)
   const auto raw = Settings(FieldRefinement::None, /*calibrate=*/false);
   const auto shipped = MeanDisplacementMagnitude(Register(image, image, raw, ShippedModel())) / grid.spacing[0];
   std::cout << "identity pair, network alone, no calibration: mean |u| " << shipped << " px\n";
-  EXPECT_LT(shipped, 0.06); // today's 0.048 px (Docs/Results.md); the network-accuracy target is 0.02 px
+  EXPECT_LT(shipped, 0.06); // today's 0.044 px (Docs/Results.md); the network-accuracy target is 0.02 px
 }
 
 TEST(URAFTModelQuality, StillPairWithNewSpeckleGivesASmallField)
@@ -282,13 +282,13 @@ TEST(URAFTModelQuality, StillPairWithNewSpeckleGivesASmallField)
     return MeanDisplacementMagnitude(Register(image, noisy, NetworkAlone, estimator)) / grid.spacing[0];
   });
   std::cout << "still pair, new speckle, network alone: mean |u| (px) " << still << "\n";
-  EXPECT_LT(still.shipped, 0.045); // today's 0.036 px
+  EXPECT_LT(still.shipped, 0.045); // today's 0.035 px
   ExpectControlClearlyWorse(still, "still pair with new speckle, network alone");
 }
 
 TEST(URAFTModelQuality, NetworkAloneRecoversATranslationAndASmoothDeformation)
 {
-  // Today's figures: 0.041 mm on the translation, 0.047 mm on the bump (untrained: 1.06 and 0.58 mm). The bump
+  // Today's figures: 0.039 mm on the translation, 0.047 mm on the bump (untrained: 1.06 and 0.58 mm). The bump
   // (6 px within 20 px) is the one case where the fine update does worse than the two residual passes it
   // replaced (0.068 and 0.039 mm); its training fields are smoother.
   REQUIRE_SHIPPED_MODEL();
@@ -322,7 +322,7 @@ TEST(URAFTModelQuality, NetworkAloneBeatsDiffeomorphicDemonsOnSimulatedUltrasoun
   const double demons = DemonsBreathingError();
   std::cout << "breathing pairs, network alone: EPE (mm) " << network
             << "; diffeomorphic demons " << demons << " mm\n";
-  EXPECT_LT(network.shipped, 0.06); // today's 0.051 mm, below the 0.074 of the DIS refinement
+  EXPECT_LT(network.shipped, 0.06); // today's 0.046 mm, below the 0.074 of the DIS refinement
   EXPECT_LT(network.shipped, demons);
   ExpectControlClearlyWorse(network, "breathing pairs, network alone");
 }
@@ -333,7 +333,7 @@ TEST(URAFTModelQuality, PipelineBeatsDiffeomorphicDemonsOnSimulatedUltrasound)
   const double pipeline = BreathingError(Pipeline, ShippedModel());
   const double demons = DemonsBreathingError();
   std::cout << "breathing pairs, pipeline: EPE " << pipeline << " mm; diffeomorphic demons " << demons << " mm\n";
-  EXPECT_LT(pipeline, 0.06); // today's 0.051 mm, the fine update's (128-pixel pairs); 0.074 with the DIS refinement
+  EXPECT_LT(pipeline, 0.06); // today's 0.046 mm, the fine update's (128-pixel pairs); 0.074 with the DIS refinement
   EXPECT_LT(pipeline, 0.6 * demons);
   // The refinement alone, from the untrained network's field, does not get there on these larger motions.
   const double control = BreathingError(Pipeline, UntrainedModel());
