@@ -304,7 +304,7 @@ TEST_F(RegistrationCLI, ModelQualityNetworkFieldAlignsImagesInPhysicalSpace)
   const double shipped = networkAlone({});
   const double control = networkAlone({ "--model", In("untrained.pt") });
   std::cout << "the network alone: EPE " << shipped << " mm, untrained " << control << " mm\n";
-  EXPECT_LT(shipped, 0.07); // today's 0.061 mm (untrained 0.64 mm); on this bump the fine update does worse than
+  EXPECT_LT(shipped, 0.07); // today's 0.059 mm (untrained 0.65 mm); on this bump the fine update does worse than
                             // the two residual passes it replaced (0.046 mm)
   EXPECT_LT(1.25 * shipped, control) << "the untrained network does as well";
 }
